@@ -1,0 +1,216 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicActuator" guid="{6ab4ed5d-8c52-5236-ac12-f2eeb01936f0}" description="Valve-controlled asymmetric hydraulic cylinder driving a mass (HyQ HFE joint, seed 000)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="HydraulicActuator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+      <DisplayUnit name="%" factor="100"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+      <DisplayUnit name="kN" factor="0.001"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+      <DisplayUnit name="N/mm" factor="0.001"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="1e-5"/>
+      <DisplayUnit name="MPa" factor="1e-6"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1000"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="mm/s" factor="1000"/>
+    </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+      <DisplayUnit name="cm2" factor="10000"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+      <DisplayUnit name="cm3" factor="1000000"/>
+      <DisplayUnit name="l" factor="1000"/>
+    </Unit>
+    <Unit name="m3/s">
+      <BaseUnit m="3" s="-1"/>
+      <DisplayUnit name="l/min" factor="60000"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+      <DisplayUnit name="rpm" factor="9.549296585513721"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Dimensionless">
+      <Real quantity="Dimensionless" unit="1"/>
+    </SimpleType>
+    <SimpleType name="Force">
+      <Real quantity="Force" unit="N"/>
+    </SimpleType>
+    <SimpleType name="TranslationalDampingConstant">
+      <Real quantity="TranslationalDampingConstant" unit="N.s/m"/>
+    </SimpleType>
+    <SimpleType name="TranslationalSpringConstant">
+      <Real quantity="TranslationalSpringConstant" unit="N/m"/>
+    </SimpleType>
+    <SimpleType name="Pressure">
+      <Real quantity="Pressure" unit="Pa"/>
+    </SimpleType>
+    <SimpleType name="Mass">
+      <Real quantity="Mass" unit="kg"/>
+    </SimpleType>
+    <SimpleType name="Position">
+      <Real quantity="Position" unit="m"/>
+    </SimpleType>
+    <SimpleType name="Velocity">
+      <Real quantity="Velocity" unit="m/s"/>
+    </SimpleType>
+    <SimpleType name="Area">
+      <Real quantity="Area" unit="m2"/>
+    </SimpleType>
+    <SimpleType name="Volume">
+      <Real quantity="Volume" unit="m3"/>
+    </SimpleType>
+    <SimpleType name="VolumeFlowRate">
+      <Real quantity="VolumeFlowRate" unit="m3/s"/>
+    </SimpleType>
+    <SimpleType name="AngularVelocity">
+      <Real quantity="AngularVelocity" unit="rad/s"/>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Warnings: a call succeeded with a caveat"/>
+    <Category name="logStatusError" description="Errors: a call was rejected or failed (always logged)"/>
+    <Category name="logStatusFatal" description="Fatal errors: the instance cannot be used any more"/>
+    <Category name="logAll" description="Every FMI call, for debugging (needs loggingOn)"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="0.3" tolerance="1e-7" stepSize="1e-4"/>
+  <ModelVariables>
+    <ScalarVariable name="valve_command" valueReference="0" description="Normalised servo-valve command u; clamped to [-1, 1]; positive extends the piston" causality="input" variability="continuous">
+      <Real declaredType="Dimensionless" unit="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="external_force" valueReference="1" description="External force on the load, positive in the extending direction" causality="input" variability="continuous">
+      <Real declaredType="Force" unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="force" valueReference="10" description="Load-cell force F = A_a p_a - A_b p_b" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="position" valueReference="11" description="Piston (load) position x; 0 = fully retracted" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Position" unit="m" displayUnit="mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="velocity" valueReference="12" description="Piston (load) velocity v" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="pressure_a" valueReference="13" description="Pressure in chamber A (piston side), gauge" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Pressure" unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
+    <ScalarVariable name="pressure_b" valueReference="14" description="Pressure in chamber B (rod side), gauge" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Pressure" unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
+    <ScalarVariable name="spool_position" valueReference="15" description="Normalised spool position x_s in [-1, 1]" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Dimensionless" unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="hydraulic_stiffness" valueReference="16" description="Hydraulic stiffness K_th A_e = beta A_a^2 (1/V_a + alpha^2/V_b), seed 000 H(12,14)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="TranslationalSpringConstant" unit="N/m" displayUnit="N/mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="piston_diameter" valueReference="100" description="Piston diameter d_p; A_a = pi d_p^2 / 4" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Position" unit="m" displayUnit="mm" start="0.016" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="rod_diameter" valueReference="101" description="Rod diameter d_r &lt; d_p; A_b = pi (d_p^2 - d_r^2) / 4" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Position" unit="m" displayUnit="mm" start="0.01" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="stroke" valueReference="102" description="Cylinder stroke L; end stops at x = 0 and x = L" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Position" unit="m" displayUnit="mm" start="0.08" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="dead_volume_a" valueReference="103" description="Oil volume of chamber A at x = 0 (pipes and manifold)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Volume" unit="m3" displayUnit="cm3" start="1e-6" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="dead_volume_b" valueReference="104" description="Oil volume of chamber B at x = L (pipes and manifold)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Volume" unit="m3" displayUnit="cm3" start="1e-6" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="bulk_modulus" valueReference="105" description="Effective bulk modulus beta of the oil" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="1.3e9" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="supply_pressure" valueReference="106" description="Supply pressure p_s, gauge" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="1.6e7"/>
+    </ScalarVariable>
+    <ScalarVariable name="tank_pressure" valueReference="107" description="Tank (return) pressure p_t, gauge" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="0" min="-100000"/>
+    </ScalarVariable>
+    <ScalarVariable name="nominal_flow" valueReference="108" description="Rated flow Q_n of one metering edge at nominal_pressure_drop (Moog E024: 2.5 l/min)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="VolumeFlowRate" unit="m3/s" displayUnit="l/min" start="4.1667e-5" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="nominal_pressure_drop" valueReference="109" description="Pressure drop per metering edge at which nominal_flow is rated" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="3500000" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve_natural_frequency" valueReference="110" description="Spool natural frequency w_v (seed 000: 1600 rad/s)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="AngularVelocity" unit="rad/s" start="1600" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="valve_damping" valueReference="111" description="Spool damping ratio D_v (seed 000: 0.5)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Dimensionless" unit="1" start="0.5" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load_mass" valueReference="112" description="Load mass M including the piston (seed 000 Fig. 5: 50 kg)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Mass" unit="kg" start="50" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load_damping" valueReference="113" description="Viscous load and seal friction B (seed 000 Fig. 5: 700 N.s/m)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="TranslationalDampingConstant" unit="N.s/m" start="700" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load_stiffness" valueReference="114" description="Spring from the load to ground K_l, relaxed at position_start" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="TranslationalSpringConstant" unit="N/m" start="0" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="position_start" valueReference="115" description="Initial piston position, within [0, stroke]" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Position" unit="m" displayUnit="mm" start="0.04"/>
+    </ScalarVariable>
+    <ScalarVariable name="pressure_b_start" valueReference="116" description="Initial pressure in chamber B; chamber A starts at alpha * pressure_b_start so F(0) = 0" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="8000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="pressure_a_start" valueReference="200" description="Initial pressure in chamber A, alpha * pressure_b_start" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Pressure" unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
+    <ScalarVariable name="piston_area" valueReference="201" description="Piston area A_a" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Area" unit="m2"/>
+    </ScalarVariable>
+    <ScalarVariable name="annulus_area" valueReference="202" description="Annulus area A_b" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Area" unit="m2"/>
+    </ScalarVariable>
+    <ScalarVariable name="area_ratio" valueReference="203" description="alpha = A_b / A_a" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Dimensionless" unit="1"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="3" dependencies=""/>
+      <Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="3" dependencies="10 11 26"/>
+      <Unknown index="4" dependencies="25"/>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies="10 11 26"/>
+      <Unknown index="7" dependencies="26"/>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies="10 11 12 13 14 15 25"/>
+      <Unknown index="27" dependencies="10 11 26"/>
+      <Unknown index="28" dependencies="10"/>
+      <Unknown index="29" dependencies="10 11"/>
+      <Unknown index="30" dependencies="10 11"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,73 @@
+//! What a model type provides to the FMI 2.0 export runtime. Models hold
+//! physics and control only; the runtime owns the state machine, argument
+//! checks, logging and FMU state.
+
+use serde::{de::DeserializeOwned, Serialize};
+
+use super::Variable;
+
+/// A failure a model reports; the runtime logs `message` and returns fmi2Error.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelError {
+    pub message: String,
+}
+
+impl ModelError {
+    pub fn new(message: impl Into<String>) -> Self {
+        ModelError {
+            message: message.into(),
+        }
+    }
+
+    /// A parameter outside its physical range.
+    pub fn parameter(name: &str, value: f64, reason: &str) -> Self {
+        ModelError::new(format!("parameter {name} = {value} is invalid: {reason}"))
+    }
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// `<DefaultExperiment>` of the model description.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub tolerance: f64,
+    pub step_size: f64,
+}
+
+/// Text of the generated documentation/index.html; the variable table is
+/// added from the declaration.
+pub struct Documentation {
+    /// HTML fragment: what the model is, its equations, its solver and error.
+    pub body_html: &'static str,
+    /// Literature the model follows.
+    pub references: &'static [&'static str],
+}
+
+/// A model that can be exported as an FMI 2.0 Co-Simulation FMU.
+///
+/// Contract: getters of outputs are valid after `initialize`; `do_step`
+/// either succeeds or leaves the model exactly as it was.
+pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'static {
+    /// modelIdentifier and modelName.
+    const NAME: &'static str;
+    const DESCRIPTION: &'static str;
+    const DEFAULT_EXPERIMENT: DefaultExperiment;
+
+    fn variables() -> &'static [Variable<Self>];
+    fn documentation() -> Documentation;
+
+    /// Check parameters against their physical ranges and each other.
+    fn validate(&self) -> Result<(), ModelError>;
+    /// Compute the initial state (and any tuned quantities) from validated parameters.
+    fn initialize(&mut self) -> Result<(), ModelError>;
+    /// Advance from `time` by `step` seconds with inputs held constant.
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError>;
+}

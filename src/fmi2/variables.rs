@@ -1,0 +1,296 @@
+//! The one declaration of a model's variables. The model description, the
+//! get/set dispatch and the FMU documentation are all generated from it.
+
+use crate::units::Unit;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// Typed accessors into the model: getters may compute (outputs are
+/// derived from the state), setters exist only for what a master may set.
+pub enum Kind<M> {
+    Real {
+        get: fn(&M) -> f64,
+        set: Option<fn(&mut M, f64)>,
+        unit: &'static Unit,
+        display_unit: Option<&'static str>,
+        start: Option<f64>,
+        min: Option<f64>,
+        max: Option<f64>,
+    },
+    Integer {
+        get: fn(&M) -> i32,
+        set: Option<fn(&mut M, i32)>,
+        start: Option<i32>,
+        min: Option<i32>,
+        max: Option<i32>,
+    },
+    Boolean {
+        get: fn(&M) -> bool,
+        set: Option<fn(&mut M, bool)>,
+        start: Option<bool>,
+    },
+}
+
+/// One scalar variable of a model, declared once.
+pub struct Variable<M> {
+    pub name: &'static str,
+    pub value_reference: u32,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub description: &'static str,
+    pub kind: Kind<M>,
+}
+
+/// FMI base type of a variable, as get/set functions see it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BaseType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl BaseType {
+    pub fn name(self) -> &'static str {
+        match self {
+            BaseType::Real => "Real",
+            BaseType::Integer => "Integer",
+            BaseType::Boolean => "Boolean",
+            BaseType::String => "String",
+        }
+    }
+}
+
+impl<M> Variable<M> {
+    const fn new(name: &'static str, value_reference: u32, kind: Kind<M>) -> Self {
+        Variable {
+            name,
+            value_reference,
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            description: "",
+            kind,
+        }
+    }
+
+    /// A Real variable read by `get`; writable through `set` when it is a
+    /// parameter or an input.
+    pub const fn real(
+        name: &'static str,
+        value_reference: u32,
+        unit: &'static Unit,
+        get: fn(&M) -> f64,
+        set: Option<fn(&mut M, f64)>,
+    ) -> Self {
+        Self::new(
+            name,
+            value_reference,
+            Kind::Real {
+                get,
+                set,
+                unit,
+                display_unit: None,
+                start: None,
+                min: None,
+                max: None,
+            },
+        )
+    }
+
+    pub const fn integer(
+        name: &'static str,
+        value_reference: u32,
+        get: fn(&M) -> i32,
+        set: Option<fn(&mut M, i32)>,
+    ) -> Self {
+        Self::new(
+            name,
+            value_reference,
+            Kind::Integer {
+                get,
+                set,
+                start: None,
+                min: None,
+                max: None,
+            },
+        )
+    }
+
+    pub const fn boolean(
+        name: &'static str,
+        value_reference: u32,
+        get: fn(&M) -> bool,
+        set: Option<fn(&mut M, bool)>,
+    ) -> Self {
+        Self::new(
+            name,
+            value_reference,
+            Kind::Boolean {
+                get,
+                set,
+                start: None,
+            },
+        )
+    }
+
+    pub const fn describe(mut self, text: &'static str) -> Self {
+        self.description = text;
+        self
+    }
+
+    /// A fixed parameter with its start value (Real).
+    pub const fn parameter(mut self, value: f64) -> Self {
+        self.causality = Causality::Parameter;
+        self.variability = Variability::Fixed;
+        self.set_start(value)
+    }
+
+    /// A fixed Integer or Boolean parameter with its start value.
+    pub const fn parameter_int(mut self, value: i32) -> Self {
+        self.causality = Causality::Parameter;
+        self.variability = Variability::Fixed;
+        if let Kind::Integer { start, .. } = &mut self.kind {
+            *start = Some(value);
+        }
+        self
+    }
+
+    pub const fn parameter_bool(mut self, value: bool) -> Self {
+        self.causality = Causality::Parameter;
+        self.variability = Variability::Fixed;
+        if let Kind::Boolean { start, .. } = &mut self.kind {
+            *start = Some(value);
+        }
+        self
+    }
+
+    /// A parameter a master may change between steps.
+    pub const fn tunable(mut self) -> Self {
+        self.variability = Variability::Tunable;
+        self
+    }
+
+    /// A continuous Real input with its start value.
+    pub const fn input(mut self, value: f64) -> Self {
+        self.causality = Causality::Input;
+        self.variability = Variability::Continuous;
+        self.set_start(value)
+    }
+
+    /// A continuous output (computed, no start value).
+    pub const fn output(mut self) -> Self {
+        self.causality = Causality::Output;
+        self.variability = Variability::Continuous;
+        self
+    }
+
+    /// A discrete output: changes only at communication points.
+    pub const fn discrete_output(mut self) -> Self {
+        self.causality = Causality::Output;
+        self.variability = Variability::Discrete;
+        self
+    }
+
+    /// A value derived from parameters at initialisation.
+    pub const fn calculated(mut self) -> Self {
+        self.causality = Causality::CalculatedParameter;
+        self.variability = Variability::Fixed;
+        self
+    }
+
+    pub const fn display(mut self, name: &'static str) -> Self {
+        if let Kind::Real { display_unit, .. } = &mut self.kind {
+            *display_unit = Some(name);
+        }
+        self
+    }
+
+    /// Physical range; enforced on set and stated in the model description.
+    pub const fn range(mut self, lo: Option<f64>, hi: Option<f64>) -> Self {
+        if let Kind::Real { min, max, .. } = &mut self.kind {
+            *min = lo;
+            *max = hi;
+        }
+        self
+    }
+
+    pub const fn range_int(mut self, lo: i32, hi: i32) -> Self {
+        if let Kind::Integer { min, max, .. } = &mut self.kind {
+            *min = Some(lo);
+            *max = Some(hi);
+        }
+        self
+    }
+
+    const fn set_start(mut self, value: f64) -> Self {
+        if let Kind::Real { start, .. } = &mut self.kind {
+            *start = Some(value);
+        }
+        self
+    }
+
+    pub fn base_type(&self) -> BaseType {
+        match self.kind {
+            Kind::Real { .. } => BaseType::Real,
+            Kind::Integer { .. } => BaseType::Integer,
+            Kind::Boolean { .. } => BaseType::Boolean,
+        }
+    }
+
+    /// True for variables whose value the master provides before initialisation.
+    pub fn is_known_at_start(&self) -> bool {
+        matches!(self.causality, Causality::Parameter | Causality::Input)
+    }
+
+    pub fn unit(&self) -> Option<&'static Unit> {
+        match self.kind {
+            Kind::Real { unit, .. } => Some(unit),
+            _ => None,
+        }
+    }
+
+    /// Start value formatted for display (docs, errors).
+    pub fn start_text(&self) -> Option<String> {
+        match self.kind {
+            Kind::Real { start, .. } => start.map(crate::model_description::format_real),
+            Kind::Integer { start, .. } => start.map(|v| v.to_string()),
+            Kind::Boolean { start, .. } => start.map(|v| v.to_string()),
+        }
+    }
+}
+
+/// A Real variable stored in a model field: `real_var!(Model, "name", vr, UNIT, a.b)`.
+#[macro_export]
+macro_rules! real_var {
+    ($m:ty, $name:literal, $vr:literal, $unit:expr, $($f:ident).+) => {
+        $crate::fmi2::Variable::<$m>::real(
+            $name,
+            $vr,
+            &$unit,
+            |m: &$m| m.$($f).+,
+            Some(|m: &mut $m, v: f64| m.$($f).+ = v),
+        )
+    };
+}
+
+/// A Real variable computed from the model (outputs, calculated parameters).
+#[macro_export]
+macro_rules! real_out {
+    ($m:ty, $name:literal, $vr:literal, $unit:expr, $get:expr) => {
+        $crate::fmi2::Variable::<$m>::real($name, $vr, &$unit, $get, None)
+    };
+}

@@ -1,0 +1,72 @@
+//! Command-line tool: generate model descriptions and package the FMUs.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+
+use actuator_fmus::packaging;
+
+#[derive(Parser)]
+#[command(name = "actuator-fmus", version, about = "Actuator FMUs: packaging and analysis")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Write <Name>.xml for every FMU (or check the committed files are current).
+    ModelDescription {
+        #[arg(long, default_value = "modelDescription")]
+        out: PathBuf,
+        /// Fail if a file differs from what the declaration generates.
+        #[arg(long)]
+        check: bool,
+    },
+    /// Package every FMU as <out>/<Name>.fmu from the built shared libraries.
+    Package {
+        /// Where cargo put lib<Name>.so.
+        #[arg(long, default_value = "target/release")]
+        lib_dir: PathBuf,
+        #[arg(long, default_value = "dist")]
+        out: PathBuf,
+    },
+}
+
+fn main() -> Result<()> {
+    match Cli::parse().command {
+        Command::ModelDescription { out, check } => model_descriptions(&out, check),
+        Command::Package { lib_dir, out } => {
+            for fmu in packaging::all_fmus() {
+                let path = packaging::write_fmu(&fmu, &lib_dir, &out)?;
+                println!("wrote {}", path.display());
+            }
+            Ok(())
+        }
+    }
+}
+
+fn model_descriptions(out: &PathBuf, check: bool) -> Result<()> {
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let mut stale = Vec::new();
+    for fmu in packaging::all_fmus() {
+        let path = out.join(format!("{}.xml", fmu.name));
+        let xml = (fmu.model_description)();
+        if check {
+            if std::fs::read_to_string(&path).ok().as_deref() != Some(xml.as_str()) {
+                stale.push(path.display().to_string());
+            }
+        } else {
+            std::fs::write(&path, xml).with_context(|| format!("cannot write {}", path.display()))?;
+            println!("wrote {}", path.display());
+        }
+    }
+    if !stale.is_empty() {
+        bail!(
+            "stale model descriptions: {} (regenerate: cargo run -- model-description)",
+            stale.join(", ")
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,116 @@
+//! `<ModelStructure>`. Outputs never depend directly on inputs: every model
+//! computes its outputs in doStep or at initialisation, never in fmi2GetXXX.
+//! Initial unknowns' dependencies are found by perturbing each known
+//! (parameter or input) and re-running the model's initialisation, so they
+//! cannot drift from the equations.
+
+use super::schema::{ModelStructure, Unknown, Unknowns};
+use crate::fmi2::instance::Simulation;
+use crate::fmi2::{Causality, FmuModel, Kind, Variable};
+
+fn initial_values<M: FmuModel>(model: &M, unknowns: &[usize]) -> Option<Vec<f64>> {
+    let mut m = model.clone();
+    m.validate().ok()?;
+    m.initialize().ok()?;
+    let vars = M::variables();
+    Some(unknowns.iter().map(|&i| value_of(&vars[i], &m)).collect())
+}
+
+fn value_of<M>(v: &Variable<M>, m: &M) -> f64 {
+    match v.kind {
+        Kind::Real { get, .. } => get(m),
+        Kind::Integer { get, .. } => get(m) as f64,
+        Kind::Boolean { get, .. } => get(m) as i32 as f64,
+    }
+}
+
+/// Perturbed copies of the model for one known; first valid one is used.
+fn perturbed<M: FmuModel>(base: &M, v: &Variable<M>) -> Vec<M> {
+    let mut out = Vec::new();
+    match v.kind {
+        Kind::Real { get, set: Some(set), .. } => {
+            let x = get(base);
+            for dx in [1e-3 * x.abs().max(1e-6), -1e-3 * x.abs().max(1e-6)] {
+                let mut m = base.clone();
+                set(&mut m, x + dx);
+                out.push(m);
+            }
+        }
+        Kind::Integer { get, set: Some(set), .. } => {
+            for d in [1, -1] {
+                let mut m = base.clone();
+                set(&mut m, get(base) + d);
+                out.push(m);
+            }
+        }
+        Kind::Boolean { get, set: Some(set), .. } => {
+            let mut m = base.clone();
+            set(&mut m, !get(base));
+            out.push(m);
+        }
+        _ => {}
+    }
+    out
+}
+
+/// For each initial unknown (by variable index), the indices of the knowns it depends on.
+pub fn initial_dependencies<M: FmuModel>() -> Vec<(usize, Vec<usize>)> {
+    let vars = M::variables();
+    let unknowns: Vec<usize> = (0..vars.len())
+        .filter(|&i| {
+            matches!(
+                vars[i].causality,
+                Causality::Output | Causality::CalculatedParameter
+            )
+        })
+        .collect();
+    let base = Simulation::<M>::with_start_values().model;
+    let reference = initial_values(&base, &unknowns).expect("start values must initialise");
+    let mut deps = vec![Vec::new(); unknowns.len()];
+    for (k, known) in vars.iter().enumerate() {
+        if !known.is_known_at_start() {
+            continue;
+        }
+        let changed = perturbed(&base, known)
+            .iter()
+            .find_map(|m| initial_values(m, &unknowns));
+        if let Some(values) = changed {
+            for (u, (a, b)) in values.iter().zip(&reference).enumerate() {
+                if a != b {
+                    deps[u].push(k);
+                }
+            }
+        }
+    }
+    unknowns.into_iter().zip(deps).collect()
+}
+
+pub fn model_structure<M: FmuModel>() -> ModelStructure {
+    let vars = M::variables();
+    let join = |ks: &[usize]| {
+        ks.iter()
+            .map(|k| (k + 1).to_string())
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    ModelStructure {
+        outputs: Unknowns {
+            unknown: (0..vars.len())
+                .filter(|&i| vars[i].causality == Causality::Output)
+                .map(|i| Unknown {
+                    index: i + 1,
+                    dependencies: String::new(),
+                })
+                .collect(),
+        },
+        initial_unknowns: Unknowns {
+            unknown: initial_dependencies::<M>()
+                .into_iter()
+                .map(|(i, ks)| Unknown {
+                    index: i + 1,
+                    dependencies: join(&ks),
+                })
+                .collect(),
+        },
+    }
+}

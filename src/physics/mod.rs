@@ -1,0 +1,3 @@
+//! Plant physics, free of any FMI types.
+
+pub mod hydraulic;

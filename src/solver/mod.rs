@@ -1,0 +1,5 @@
+//! ODE integration for the plant models.
+
+mod dopri5;
+
+pub use dopri5::{integrate, SolverError, StepControl, Tolerances};

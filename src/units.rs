@@ -1,0 +1,135 @@
+//! SI units used by the FMUs, with their base-unit exponents and the display
+//! units engineers expect. One table for every model description.
+
+/// A display unit: `display = factor * value + offset`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DisplayUnit {
+    pub name: &'static str,
+    pub factor: f64,
+    pub offset: f64,
+}
+
+/// An SI unit as FMI 2.0 `<Unit>` describes it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unit {
+    /// Unit name as it appears in the `unit` attribute.
+    pub name: &'static str,
+    /// Physical quantity, used for the generated `<SimpleType>`.
+    pub quantity: &'static str,
+    /// Exponents of kg, m, s, A, K, mol, cd, rad.
+    pub exponents: [i8; 8],
+    pub display: &'static [DisplayUnit],
+}
+
+const fn du(name: &'static str, factor: f64) -> DisplayUnit {
+    DisplayUnit {
+        name,
+        factor,
+        offset: 0.0,
+    }
+}
+
+const fn unit(
+    name: &'static str,
+    quantity: &'static str,
+    exponents: [i8; 8],
+    display: &'static [DisplayUnit],
+) -> Unit {
+    Unit {
+        name,
+        quantity,
+        exponents,
+        display,
+    }
+}
+
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+//                                              kg  m   s   A  K mol cd rad
+pub const ONE: Unit = unit("1", "Dimensionless", [0, 0, 0, 0, 0, 0, 0, 0], &[du("%", 100.0)]);
+pub const SECOND: Unit = unit("s", "Time", [0, 0, 1, 0, 0, 0, 0, 0], &[du("ms", 1e3)]);
+pub const HERTZ: Unit = unit("Hz", "Frequency", [0, 0, -1, 0, 0, 0, 0, 0], &[]);
+pub const METRE: Unit = unit("m", "Position", [0, 1, 0, 0, 0, 0, 0, 0], &[du("mm", 1e3)]);
+pub const METRE_PER_SECOND: Unit = unit(
+    "m/s",
+    "Velocity",
+    [0, 1, -1, 0, 0, 0, 0, 0],
+    &[du("mm/s", 1e3)],
+);
+pub const NEWTON: Unit = unit("N", "Force", [1, 1, -2, 0, 0, 0, 0, 0], &[du("kN", 1e-3)]);
+pub const PASCAL: Unit = unit(
+    "Pa",
+    "Pressure",
+    [1, -1, -2, 0, 0, 0, 0, 0],
+    &[du("bar", 1e-5), du("MPa", 1e-6)],
+);
+pub const NEWTON_PER_METRE: Unit = unit(
+    "N/m",
+    "TranslationalSpringConstant",
+    [1, 0, -2, 0, 0, 0, 0, 0],
+    &[du("N/mm", 1e-3)],
+);
+pub const NEWTON_SECOND_PER_METRE: Unit = unit(
+    "N.s/m",
+    "TranslationalDampingConstant",
+    [1, 0, -1, 0, 0, 0, 0, 0],
+    &[],
+);
+pub const SQUARE_METRE: Unit = unit("m2", "Area", [0, 2, 0, 0, 0, 0, 0, 0], &[du("cm2", 1e4)]);
+pub const CUBIC_METRE: Unit = unit(
+    "m3",
+    "Volume",
+    [0, 3, 0, 0, 0, 0, 0, 0],
+    &[du("cm3", 1e6), du("l", 1e3)],
+);
+pub const CUBIC_METRE_PER_SECOND: Unit = unit(
+    "m3/s",
+    "VolumeFlowRate",
+    [0, 3, -1, 0, 0, 0, 0, 0],
+    &[du("l/min", 6e4)],
+);
+pub const KILOGRAM: Unit = unit("kg", "Mass", [1, 0, 0, 0, 0, 0, 0, 0], &[]);
+pub const RADIAN_PER_SECOND: Unit = unit(
+    "rad/s",
+    "AngularVelocity",
+    [0, 0, -1, 0, 0, 0, 0, 1],
+    &[du("deg/s", DEG), du("rpm", 60.0 / (2.0 * std::f64::consts::PI))],
+);
+pub const RADIAN: Unit = unit("rad", "Angle", [0, 0, 0, 0, 0, 0, 0, 1], &[du("deg", DEG)]);
+pub const NEWTON_METRE: Unit = unit("N.m", "Torque", [1, 2, -2, 0, 0, 0, 0, 0], &[]);
+pub const NEWTON_METRE_PER_RADIAN: Unit = unit(
+    "N.m/rad",
+    "RotationalSpringConstant",
+    [1, 2, -2, 0, 0, 0, 0, -1],
+    &[],
+);
+pub const NEWTON_METRE_SECOND_PER_RADIAN: Unit = unit(
+    "N.m.s/rad",
+    "RotationalDampingConstant",
+    [1, 2, -1, 0, 0, 0, 0, -1],
+    &[],
+);
+pub const KILOGRAM_SQUARE_METRE: Unit =
+    unit("kg.m2", "MomentOfInertia", [1, 2, 0, 0, 0, 0, 0, 0], &[]);
+pub const VOLT: Unit = unit("V", "Voltage", [1, 2, -3, -1, 0, 0, 0, 0], &[]);
+pub const AMPERE: Unit = unit("A", "Current", [0, 0, 0, 1, 0, 0, 0, 0], &[]);
+pub const OHM: Unit = unit("Ohm", "Resistance", [1, 2, -3, -2, 0, 0, 0, 0], &[]);
+pub const NEWTON_METRE_PER_AMPERE: Unit = unit(
+    "N.m/A",
+    "TorqueConstant",
+    [1, 2, -2, -1, 0, 0, 0, 0],
+    &[],
+);
+pub const VOLT_SECOND_PER_RADIAN: Unit = unit(
+    "V.s/rad",
+    "ElectricalTorqueConstant",
+    [1, 2, -2, -1, 0, 0, 0, -1],
+    &[],
+);
+
+impl Unit {
+    /// The display unit with this name, if the unit has one.
+    pub fn display_unit(&self, name: &str) -> Option<&DisplayUnit> {
+        self.display.iter().find(|d| d.name == name)
+    }
+}
