@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# The main job: build and package the FMUs, then reproduce the papers'
+# experiments with them into report/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/build.sh
+mkdir -p report
+.venv/bin/python scripts/experiments/e1_stiffness.py dist/HydraulicActuator.fmu report
+echo "main: FMUs in dist/, results in report/"

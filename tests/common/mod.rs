@@ -1,0 +1,70 @@
+//! Helpers shared by the integration tests: drive a model in-process
+//! through the same runtime the C ABI uses, addressing variables by name.
+#![allow(dead_code)]
+
+use actuator_fmus::fmi2::instance::Value;
+use actuator_fmus::fmi2::{BaseType, FmuModel, Instance};
+
+pub struct Sim<M: FmuModel> {
+    pub inst: Box<Instance<M>>,
+    pub time: f64,
+}
+
+pub fn vr<M: FmuModel>(name: &str) -> u32 {
+    M::variables()
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("{} has no variable {name}", M::NAME))
+        .value_reference
+}
+
+impl<M: FmuModel> Sim<M> {
+    /// Instantiate, apply parameters, initialise.
+    pub fn new(params: &[(&str, f64)]) -> Self {
+        Self::try_new(params).expect("initialisation")
+    }
+
+    pub fn try_new(params: &[(&str, f64)]) -> Result<Self, String> {
+        let mut inst = Instance::<M>::in_process("test");
+        inst.setup_experiment(None, 0.0, None).unwrap();
+        inst.enter_initialization_mode().unwrap();
+        for (name, value) in params {
+            inst.set(BaseType::Real, &[vr::<M>(name)], |_| Value::Real(*value))
+                .map_err(|e| e.message)?;
+        }
+        inst.exit_initialization_mode().map_err(|e| e.message)?;
+        Ok(Sim { inst, time: 0.0 })
+    }
+
+    pub fn set(&mut self, name: &str, value: f64) {
+        self.inst
+            .set(BaseType::Real, &[vr::<M>(name)], |_| Value::Real(value))
+            .unwrap();
+    }
+
+    pub fn get(&mut self, name: &str) -> f64 {
+        let mut out = f64::NAN;
+        self.inst
+            .get(BaseType::Real, &[vr::<M>(name)], |_, v| {
+                if let Value::Real(x) = v {
+                    out = x
+                }
+            })
+            .unwrap();
+        out
+    }
+
+    pub fn step(&mut self, h: f64) {
+        self.inst.do_step(self.time, h).unwrap();
+        self.time += h;
+    }
+
+    /// Step until `t_end` (communication step `h`), calling `each` after every step.
+    pub fn run_until(&mut self, t_end: f64, h: f64, mut each: impl FnMut(&mut Self)) {
+        let n = ((t_end - self.time) / h).round() as usize;
+        for _ in 0..n {
+            self.step(h);
+            each(self);
+        }
+    }
+}
