@@ -56,7 +56,7 @@ pub struct Variable<M> {
 }
 
 /// FMI base type of a variable, as get/set functions see it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum BaseType {
     Real,
     Integer,
