@@ -8,7 +8,11 @@ use clap::{Parser, Subcommand};
 use actuator_fmus::packaging;
 
 #[derive(Parser)]
-#[command(name = "actuator-fmus", version, about = "Actuator FMUs: packaging and analysis")]
+#[command(
+    name = "actuator-fmus",
+    version,
+    about = "Actuator FMUs: packaging and analysis"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -58,7 +62,8 @@ fn model_descriptions(out: &PathBuf, check: bool) -> Result<()> {
                 stale.push(path.display().to_string());
             }
         } else {
-            std::fs::write(&path, xml).with_context(|| format!("cannot write {}", path.display()))?;
+            std::fs::write(&path, xml)
+                .with_context(|| format!("cannot write {}", path.display()))?;
             println!("wrote {}", path.display());
         }
     }

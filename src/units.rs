@@ -46,7 +46,12 @@ const fn unit(
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 
 //                                              kg  m   s   A  K mol cd rad
-pub const ONE: Unit = unit("1", "Dimensionless", [0, 0, 0, 0, 0, 0, 0, 0], &[du("%", 100.0)]);
+pub const ONE: Unit = unit(
+    "1",
+    "Dimensionless",
+    [0, 0, 0, 0, 0, 0, 0, 0],
+    &[du("%", 100.0)],
+);
 pub const SECOND: Unit = unit("s", "Time", [0, 0, 1, 0, 0, 0, 0, 0], &[du("ms", 1e3)]);
 pub const HERTZ: Unit = unit("Hz", "Frequency", [0, 0, -1, 0, 0, 0, 0, 0], &[]);
 pub const METRE: Unit = unit("m", "Position", [0, 1, 0, 0, 0, 0, 0, 0], &[du("mm", 1e3)]);
@@ -93,7 +98,10 @@ pub const RADIAN_PER_SECOND: Unit = unit(
     "rad/s",
     "AngularVelocity",
     [0, 0, -1, 0, 0, 0, 0, 1],
-    &[du("deg/s", DEG), du("rpm", 60.0 / (2.0 * std::f64::consts::PI))],
+    &[
+        du("deg/s", DEG),
+        du("rpm", 60.0 / (2.0 * std::f64::consts::PI)),
+    ],
 );
 pub const RADIAN: Unit = unit("rad", "Angle", [0, 0, 0, 0, 0, 0, 0, 1], &[du("deg", DEG)]);
 pub const NEWTON_METRE: Unit = unit("N.m", "Torque", [1, 2, -2, 0, 0, 0, 0, 0], &[]);
@@ -114,12 +122,8 @@ pub const KILOGRAM_SQUARE_METRE: Unit =
 pub const VOLT: Unit = unit("V", "Voltage", [1, 2, -3, -1, 0, 0, 0, 0], &[]);
 pub const AMPERE: Unit = unit("A", "Current", [0, 0, 0, 1, 0, 0, 0, 0], &[]);
 pub const OHM: Unit = unit("Ohm", "Resistance", [1, 2, -3, -2, 0, 0, 0, 0], &[]);
-pub const NEWTON_METRE_PER_AMPERE: Unit = unit(
-    "N.m/A",
-    "TorqueConstant",
-    [1, 2, -2, -1, 0, 0, 0, 0],
-    &[],
-);
+pub const NEWTON_METRE_PER_AMPERE: Unit =
+    unit("N.m/A", "TorqueConstant", [1, 2, -2, -1, 0, 0, 0, 0], &[]);
 pub const VOLT_SECOND_PER_RADIAN: Unit = unit(
     "V.s/rad",
     "ElectricalTorqueConstant",

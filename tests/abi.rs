@@ -27,12 +27,27 @@ unsafe extern "C" fn logger(
 ) {
     let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
     assert_eq!(text(format), "%s");
-    MESSAGES.lock().unwrap().push((text(instance), status, text(message)));
+    MESSAGES
+        .lock()
+        .unwrap()
+        .push((text(instance), status, text(message)));
 }
 
 fn callbacks() -> fmi2CallbackFunctions {
     fmi2CallbackFunctions {
-        logger: Some(unsafe { std::mem::transmute::<*const (), unsafe extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char, ...)>(logger as *const ()) }),
+        logger: Some(unsafe {
+            std::mem::transmute::<
+                *const (),
+                unsafe extern "C" fn(
+                    *mut c_void,
+                    *const c_char,
+                    u32,
+                    *const c_char,
+                    *const c_char,
+                    ...
+                ),
+            >(logger as *const ())
+        }),
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,
@@ -51,7 +66,13 @@ fn last_message(instance: &str) -> String {
         .unwrap_or_default()
 }
 
-fn instantiate_with(name: &str, kind: fmi2Type, g: &str, resources: Option<&str>, cb: Option<&fmi2CallbackFunctions>) -> fmi2Component {
+fn instantiate_with(
+    name: &str,
+    kind: fmi2Type,
+    g: &str,
+    resources: Option<&str>,
+    cb: Option<&fmi2CallbackFunctions>,
+) -> fmi2Component {
     let name = CString::new(name).unwrap();
     let g = CString::new(g).unwrap();
     let res = resources.map(|r| CString::new(r).unwrap());
@@ -70,7 +91,13 @@ fn instantiate_with(name: &str, kind: fmi2Type, g: &str, resources: Option<&str>
 
 fn instantiate(name: &str) -> fmi2Component {
     let cb = Box::leak(Box::new(callbacks()));
-    let c = instantiate_with(name, fmi2Type_fmi2CoSimulation, &guid::<H>(), Some("file:///tmp/"), Some(cb));
+    let c = instantiate_with(
+        name,
+        fmi2Type_fmi2CoSimulation,
+        &guid::<H>(),
+        Some("file:///tmp/"),
+        Some(cb),
+    );
     assert!(!c.is_null());
     c
 }
@@ -79,17 +106,52 @@ fn instantiate(name: &str) -> fmi2Component {
 fn instantiate_refuses_bad_arguments_with_a_message() {
     let cb = callbacks();
     let g = guid::<H>();
-    assert!(instantiate_with("nocb", fmi2Type_fmi2CoSimulation, &g, Some("file:///"), None).is_null());
+    assert!(instantiate_with(
+        "nocb",
+        fmi2Type_fmi2CoSimulation,
+        &g,
+        Some("file:///"),
+        None
+    )
+    .is_null());
     let no_logger = fmi2CallbackFunctions { logger: None, ..cb };
-    assert!(instantiate_with("nolog", fmi2Type_fmi2CoSimulation, &g, Some("file:///"), Some(&no_logger)).is_null());
+    assert!(instantiate_with(
+        "nolog",
+        fmi2Type_fmi2CoSimulation,
+        &g,
+        Some("file:///"),
+        Some(&no_logger)
+    )
+    .is_null());
 
-    assert!(instantiate_with("me", fmi2Type_fmi2ModelExchange, &g, Some("file:///"), Some(&cb)).is_null());
+    assert!(instantiate_with(
+        "me",
+        fmi2Type_fmi2ModelExchange,
+        &g,
+        Some("file:///"),
+        Some(&cb)
+    )
+    .is_null());
     assert!(last_message("me").contains("ModelExchange"));
-    assert!(instantiate_with("guid", fmi2Type_fmi2CoSimulation, "{bad}", Some("file:///"), Some(&cb)).is_null());
+    assert!(instantiate_with(
+        "guid",
+        fmi2Type_fmi2CoSimulation,
+        "{bad}",
+        Some("file:///"),
+        Some(&cb)
+    )
+    .is_null());
     assert!(last_message("guid").contains("GUID {bad}"));
     assert!(instantiate_with("nores", fmi2Type_fmi2CoSimulation, &g, None, Some(&cb)).is_null());
     assert!(last_message("nores").contains("fmuResourceLocation"));
-    assert!(instantiate_with("relres", fmi2Type_fmi2CoSimulation, &g, Some("resources"), Some(&cb)).is_null());
+    assert!(instantiate_with(
+        "relres",
+        fmi2Type_fmi2CoSimulation,
+        &g,
+        Some("resources"),
+        Some(&cb)
+    )
+    .is_null());
     assert!(last_message("relres").contains("not a URI"));
 }
 
@@ -122,7 +184,10 @@ fn null_arrays_and_buffers_are_errors_and_empty_calls_succeed() {
         assert_eq!(abi::set_real::<H>(c, vr.as_ptr(), 1, null()), ERROR);
         // Wrong base type for a value reference.
         let mut i = [0i32];
-        assert_eq!(abi::get_integer::<H>(c, vr.as_ptr(), 1, i.as_mut_ptr()), ERROR);
+        assert_eq!(
+            abi::get_integer::<H>(c, vr.as_ptr(), 1, i.as_mut_ptr()),
+            ERROR
+        );
         assert!(last_message("arrays").contains("not a Integer variable"));
         assert_eq!(abi::get_fmu_state::<H>(c, null_mut()), ERROR);
         let mut size = 0usize;
@@ -130,11 +195,17 @@ fn null_arrays_and_buffers_are_errors_and_empty_calls_succeed() {
         assert_eq!(abi::get_fmu_state::<H>(c, &mut state), OK);
         assert_eq!(abi::serialized_fmu_state_size::<H>(c, state, &mut size), OK);
         let mut small = vec![0 as fmi2Byte; size - 1];
-        assert_eq!(abi::serialize_fmu_state::<H>(c, state, small.as_mut_ptr(), small.len()), ERROR);
+        assert_eq!(
+            abi::serialize_fmu_state::<H>(c, state, small.as_mut_ptr(), small.len()),
+            ERROR
+        );
         assert!(last_message("arrays").contains("too small"));
         // A state pointer this instance never handed out.
         let mut bogus = [0u8; 16];
-        assert_eq!(abi::set_fmu_state::<H>(c, bogus.as_mut_ptr() as fmi2FMUstate), ERROR);
+        assert_eq!(
+            abi::set_fmu_state::<H>(c, bogus.as_mut_ptr() as fmi2FMUstate),
+            ERROR
+        );
         assert_eq!(abi::free_fmu_state::<H>(c, &mut state), OK);
         assert!(state.is_null());
         assert_eq!(abi::free_fmu_state::<H>(c, null_mut()), OK);
@@ -180,28 +251,80 @@ fn state_table_of_fmi2_cosimulation_is_enforced() {
     let input = [0u32]; // valve_command
     let output = [10u32]; // force
     let calls: Vec<(&str, Call, &[S])> = vec![
-        ("fmi2SetupExperiment", |c| unsafe { abi::setup_experiment::<H>(c, 0, 0.0, 0.0, 0, 0.0) }, &[Instantiated]),
-        ("fmi2EnterInitializationMode", |c| unsafe { abi::enter_initialization_mode::<H>(c) }, &[Instantiated]),
-        ("fmi2ExitInitializationMode", |c| unsafe { abi::exit_initialization_mode::<H>(c) }, &[Init]),
-        ("fmi2Terminate", |c| unsafe { abi::terminate::<H>(c) }, &[StepComplete]),
-        ("fmi2Reset", |c| unsafe { abi::reset::<H>(c) }, &[Instantiated, Init, StepComplete, Terminated, Error]),
-        ("fmi2SetDebugLogging", |c| unsafe { abi::set_debug_logging::<H>(c, 1, 0, null()) }, &[Instantiated, Init, StepComplete, Terminated, Error]),
-        ("fmi2GetReal", |c| unsafe {
-            let mut v = [0.0];
-            abi::get_real::<H>(c, [10u32].as_ptr(), 1, v.as_mut_ptr())
-        }, &[Init, StepComplete, Terminated, Error]),
-        ("fmi2SetReal(input)", |c| unsafe { abi::set_real::<H>(c, [0u32].as_ptr(), 1, [0.1].as_ptr()) }, &[Instantiated, Init, StepComplete]),
-        ("fmi2SetReal(fixed parameter)", |c| unsafe { abi::set_real::<H>(c, [112u32].as_ptr(), 1, [60.0].as_ptr()) }, &[Instantiated, Init]),
-        ("fmi2DoStep", |c| unsafe { abi::do_step::<H>(c, 0.0, 1e-4) }, &[StepComplete]),
-        ("fmi2GetFMUstate", |c| unsafe {
-            let mut s: fmi2FMUstate = null_mut();
-            abi::get_fmu_state::<H>(c, &mut s)
-        }, &[Instantiated, Init, StepComplete, Terminated, Error]),
-        ("fmi2CancelStep", |c| unsafe { abi::cancel_step::<H>(c) }, &[]),
-        ("fmi2GetRealStatus", |c| unsafe {
-            let mut t = 0.0;
-            abi::get_real_status::<H>(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
-        }, &[StepComplete, Terminated]),
+        (
+            "fmi2SetupExperiment",
+            |c| unsafe { abi::setup_experiment::<H>(c, 0, 0.0, 0.0, 0, 0.0) },
+            &[Instantiated],
+        ),
+        (
+            "fmi2EnterInitializationMode",
+            |c| unsafe { abi::enter_initialization_mode::<H>(c) },
+            &[Instantiated],
+        ),
+        (
+            "fmi2ExitInitializationMode",
+            |c| unsafe { abi::exit_initialization_mode::<H>(c) },
+            &[Init],
+        ),
+        (
+            "fmi2Terminate",
+            |c| unsafe { abi::terminate::<H>(c) },
+            &[StepComplete],
+        ),
+        (
+            "fmi2Reset",
+            |c| unsafe { abi::reset::<H>(c) },
+            &[Instantiated, Init, StepComplete, Terminated, Error],
+        ),
+        (
+            "fmi2SetDebugLogging",
+            |c| unsafe { abi::set_debug_logging::<H>(c, 1, 0, null()) },
+            &[Instantiated, Init, StepComplete, Terminated, Error],
+        ),
+        (
+            "fmi2GetReal",
+            |c| unsafe {
+                let mut v = [0.0];
+                abi::get_real::<H>(c, [10u32].as_ptr(), 1, v.as_mut_ptr())
+            },
+            &[Init, StepComplete, Terminated, Error],
+        ),
+        (
+            "fmi2SetReal(input)",
+            |c| unsafe { abi::set_real::<H>(c, [0u32].as_ptr(), 1, [0.1].as_ptr()) },
+            &[Instantiated, Init, StepComplete],
+        ),
+        (
+            "fmi2SetReal(fixed parameter)",
+            |c| unsafe { abi::set_real::<H>(c, [112u32].as_ptr(), 1, [60.0].as_ptr()) },
+            &[Instantiated, Init],
+        ),
+        (
+            "fmi2DoStep",
+            |c| unsafe { abi::do_step::<H>(c, 0.0, 1e-4) },
+            &[StepComplete],
+        ),
+        (
+            "fmi2GetFMUstate",
+            |c| unsafe {
+                let mut s: fmi2FMUstate = null_mut();
+                abi::get_fmu_state::<H>(c, &mut s)
+            },
+            &[Instantiated, Init, StepComplete, Terminated, Error],
+        ),
+        (
+            "fmi2CancelStep",
+            |c| unsafe { abi::cancel_step::<H>(c) },
+            &[],
+        ),
+        (
+            "fmi2GetRealStatus",
+            |c| unsafe {
+                let mut t = 0.0;
+                abi::get_real_status::<H>(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
+            },
+            &[StepComplete, Terminated],
+        ),
     ];
     let _ = (input, output);
     let mut checked = 0;
@@ -215,7 +338,12 @@ fn state_table_of_fmi2_cosimulation_is_enforced() {
             } else {
                 assert_eq!(status, ERROR, "{name} must be refused in {s:?}");
                 let msg = last_message(&inst);
-                assert!(msg.contains("not allowed") || msg.contains("cannot set") || msg.contains("only allowed"), "{name} in {s:?}: {msg:?}");
+                assert!(
+                    msg.contains("not allowed")
+                        || msg.contains("cannot set")
+                        || msg.contains("only allowed"),
+                    "{name} in {s:?}: {msg:?}"
+                );
             }
             unsafe { abi::free_instance::<H>(c) };
             checked += 1;
@@ -228,7 +356,11 @@ fn state_table_of_fmi2_cosimulation_is_enforced() {
 fn unsupported_functions_say_so() {
     let c = in_state("unsupported", S::StepComplete);
     unsafe {
-        let st = abi::unsupported::<H>(c, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative=false");
+        let st = abi::unsupported::<H>(
+            c,
+            "fmi2GetDirectionalDerivative",
+            "providesDirectionalDerivative=false",
+        );
         assert_eq!(st, ERROR);
         assert!(last_message("unsupported").contains("not supported"));
         abi::free_instance::<H>(c);
@@ -243,7 +375,11 @@ fn error_state_recovers_by_restoring_an_fmu_state() {
         assert_eq!(abi::get_fmu_state::<H>(c, &mut saved), OK);
         assert_eq!(abi::do_step::<H>(c, 0.0, 1e7), ERROR);
         assert!(last_message("recover").contains("internal steps"));
-        assert_eq!(abi::do_step::<H>(c, 0.0, 1e-3), ERROR, "Error state refuses doStep");
+        assert_eq!(
+            abi::do_step::<H>(c, 0.0, 1e-3),
+            ERROR,
+            "Error state refuses doStep"
+        );
         assert_eq!(abi::set_fmu_state::<H>(c, saved), OK);
         assert_eq!(abi::do_step::<H>(c, 0.0, 1e-3), OK);
         abi::free_instance::<H>(c);

@@ -41,7 +41,10 @@ fn e1_stiffness_map_matches_h12_h14_with_minimum_near_mid_stroke() {
         let mut sim = Hyd::new(&[("position_start", x)]);
         let got = sim.get("hydraulic_stiffness");
         let want = stiffness_from_h12_h14(x);
-        assert!((got - want).abs() <= 1e-9 * want, "x = {x}: {got} vs {want}");
+        assert!(
+            (got - want).abs() <= 1e-9 * want,
+            "x = {x}: {got} vs {want}"
+        );
         // SPEC's closed form beta A_a^2 (1/V_a + alpha^2/V_b), too.
         let (aa, ab) = areas();
         let alt = BETA * aa * aa * (1.0 / (V0 + aa * x) + (ab / aa).powi(2) / (V0 + ab * (L - x)));
@@ -60,7 +63,12 @@ fn e1_stiffness_map_matches_h12_h14_with_minimum_near_mid_stroke() {
     // Rising monotonically towards both ends.
     assert!(k[..=i_min].windows(2).all(|w| w[0] > w[1]));
     assert!(k[i_min..].windows(2).all(|w| w[0] < w[1]));
-    assert!(k[0] > 2.0 * k_min && k[80] > 2.0 * k_min, "ends {} {}", k[0], k[80]);
+    assert!(
+        k[0] > 2.0 * k_min && k[80] > 2.0 * k_min,
+        "ends {} {}",
+        k[0],
+        k[80]
+    );
 }
 
 #[test]
@@ -72,7 +80,10 @@ fn spool_step_matches_second_order_closed_form() {
     let mut worst: f64 = 0.0;
     sim.run_until(0.01, 1e-4, |s| {
         let t = s.time;
-        let exact = u * (1.0 - (-dv * wv * t).exp() * ((wd * t).cos() + dv / (1.0 - dv * dv).sqrt() * (wd * t).sin()));
+        let exact = u
+            * (1.0
+                - (-dv * wv * t).exp()
+                    * ((wd * t).cos() + dv / (1.0 - dv * dv).sqrt() * (wd * t).sin()));
         worst = worst.max((s.get("spool_position") - exact).abs());
     });
     assert!(worst < 1e-5, "max deviation {worst}");
@@ -136,13 +147,17 @@ fn fully_open_valve_for_one_second_respects_stroke_and_pressure_floor() {
         sim.run_until(1.0, 1e-4, |s| {
             let x = s.get("position");
             let (pa, pb) = (s.get("pressure_a"), s.get("pressure_b"));
-            all_finite &= x.is_finite() && pa.is_finite() && pb.is_finite() && s.get("force").is_finite();
+            all_finite &=
+                x.is_finite() && pa.is_finite() && pb.is_finite() && s.get("force").is_finite();
             x_lo = x_lo.min(x);
             x_hi = x_hi.max(x);
             p_lo = p_lo.min(pa.min(pb));
         });
         assert!(all_finite);
-        assert!(x_lo >= -0.5e-3 && x_hi <= L + 0.5e-3, "u = {u}: x in [{x_lo}, {x_hi}]");
+        assert!(
+            x_lo >= -0.5e-3 && x_hi <= L + 0.5e-3,
+            "u = {u}: x in [{x_lo}, {x_hi}]"
+        );
         assert!(p_lo >= -1e5 - 1e-6, "u = {u}: pressure {p_lo}");
         // It did reach the stop it was driven to.
         let end = if u > 0.0 { x_hi } else { x_lo };
@@ -158,7 +173,12 @@ fn results_do_not_depend_on_communication_step() {
         sim.set("valve_command", 0.05);
         sim.set("external_force", -300.0);
         sim.run_until(0.1, h, |_| {});
-        [sim.get("force"), sim.get("position"), sim.get("pressure_a"), sim.get("pressure_b")]
+        [
+            sim.get("force"),
+            sim.get("position"),
+            sim.get("pressure_a"),
+            sim.get("pressure_b"),
+        ]
     };
     let reference = run(1e-5);
     // Stated tolerance: 1e-5 relative (force, pressures) and 1e-8 m (position).
@@ -166,7 +186,11 @@ fn results_do_not_depend_on_communication_step() {
     for h in [1e-4, 1e-3, 1e-2] {
         let r = run(h);
         for i in 0..4 {
-            let tol = if i == 1 { 1e-8 } else { 1e-5 * reference[i].abs().max(scale[i]) };
+            let tol = if i == 1 {
+                1e-8
+            } else {
+                1e-5 * reference[i].abs().max(scale[i])
+            };
             assert!(
                 (r[i] - reference[i]).abs() <= tol,
                 "h = {h}: output {i}: {} vs {}",
@@ -192,7 +216,9 @@ fn out_of_range_parameters_are_rejected_by_name() {
         ("stroke", 0.0),
     ];
     for (name, value) in cases {
-        let err = Hyd::try_new(&[(name, *value)]).err().unwrap_or_else(|| panic!("{name} = {value} accepted"));
+        let err = Hyd::try_new(&[(name, *value)])
+            .err()
+            .unwrap_or_else(|| panic!("{name} = {value} accepted"));
         assert!(err.contains(name), "{name} = {value}: {err}");
     }
 }

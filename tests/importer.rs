@@ -31,7 +31,11 @@ fn logged() -> String {
 fn fmu() -> Fmi2Import {
     let _ = log::set_logger(&LOG).map(|()| log::set_max_level(log::LevelFilter::Trace));
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("dist/HydraulicActuator.fmu");
-    assert!(path.exists(), "{} missing: run scripts/build.sh", path.display());
+    assert!(
+        path.exists(),
+        "{} missing: run scripts/build.sh",
+        path.display()
+    );
     fmi::import::from_path::<Fmi2Import>(&path).expect("import")
 }
 
@@ -49,13 +53,17 @@ fn vr(import: &Fmi2Import, name: &str) -> u32 {
 #[test]
 fn imported_fmu_reaches_the_orifice_balance_velocity() {
     let import = fmu();
-    let mut inst = import.instantiate_cs("imported", false, true).expect("instantiate");
+    let mut inst = import
+        .instantiate_cs("imported", false, true)
+        .expect("instantiate");
     assert_eq!(inst.get_version(), "2.0");
     inst.setup_experiment(None, 0.0, None).unwrap();
     inst.enter_initialization_mode().unwrap();
-    inst.set_real(&[vr(&import, "position_start")], &[0.01]).unwrap();
+    inst.set_real(&[vr(&import, "position_start")], &[0.01])
+        .unwrap();
     inst.exit_initialization_mode().unwrap();
-    inst.set_real(&[vr(&import, "valve_command")], &[0.2]).unwrap();
+    inst.set_real(&[vr(&import, "valve_command")], &[0.2])
+        .unwrap();
     let mut t = 0.0;
     for _ in 0..400 {
         inst.do_step(t, 1e-3, true).unwrap();
@@ -64,22 +72,32 @@ fn imported_fmu_reaches_the_orifice_balance_velocity() {
     let mut v = [0.0];
     inst.get_real(&[vr(&import, "velocity")], &mut v).unwrap();
     // c v^2 + B v - A_a p_s = 0 with c = (A_a^3 + A_b^3) / (K_v u)^2 (see tests/hydraulic_physics.rs).
-    let (aa, ab) = (std::f64::consts::PI * 0.016f64.powi(2) / 4.0, std::f64::consts::PI * (0.016f64.powi(2) - 0.01f64.powi(2)) / 4.0);
+    let (aa, ab) = (
+        std::f64::consts::PI * 0.016f64.powi(2) / 4.0,
+        std::f64::consts::PI * (0.016f64.powi(2) - 0.01f64.powi(2)) / 4.0,
+    );
     let kv = 4.1667e-5 / 3.5e6f64.sqrt() * 0.2;
     let c = (aa.powi(3) + ab.powi(3)) / (kv * kv);
     let expected = (-700.0 + (700.0f64.powi(2) + 4.0 * c * aa * 16e6).sqrt()) / (2.0 * c);
-    assert!((v[0] - expected).abs() < 1e-3 * expected, "{} vs {expected}", v[0]);
+    assert!(
+        (v[0] - expected).abs() < 1e-3 * expected,
+        "{} vs {expected}",
+        v[0]
+    );
     inst.terminate().unwrap();
 }
 
 #[test]
 fn imported_fmu_rolls_back_and_reports_errors() {
     let import = fmu();
-    let mut inst = import.instantiate_cs("rollback", false, true).expect("instantiate");
+    let mut inst = import
+        .instantiate_cs("rollback", false, true)
+        .expect("instantiate");
     inst.setup_experiment(None, 0.0, None).unwrap();
     inst.enter_initialization_mode().unwrap();
     inst.exit_initialization_mode().unwrap();
-    inst.set_real(&[vr(&import, "valve_command")], &[-0.4]).unwrap();
+    inst.set_real(&[vr(&import, "valve_command")], &[-0.4])
+        .unwrap();
     inst.do_step(0.0, 0.01, true).unwrap();
     let saved = inst.get_fmu_state().unwrap();
     let bytes = inst.serialize_fmu_state(&saved).unwrap();
@@ -102,8 +120,14 @@ fn imported_fmu_rolls_back_and_reports_errors() {
 
     // Errors come back as statuses with a message naming the problem.
     assert!(inst.set_real(&[4242], &[1.0]).is_err());
-    assert!(logged().contains("unknown value reference 4242"), "{}", logged());
-    assert!(inst.set_real(&[vr(&import, "valve_command")], &[f64::NAN]).is_err());
+    assert!(
+        logged().contains("unknown value reference 4242"),
+        "{}",
+        logged()
+    );
+    assert!(inst
+        .set_real(&[vr(&import, "valve_command")], &[f64::NAN])
+        .is_err());
     assert!(logged().contains("valve_command"));
     assert!(inst.do_step(0.03, -1.0, true).is_err());
     assert!(logged().contains("communicationStepSize"));

@@ -12,7 +12,11 @@ use fmi::fmi2::schema::Fmi2ModelDescription;
 #[test]
 fn committed_model_descriptions_are_current() {
     for fmu in all_fmus() {
-        let path = format!("{}/modelDescription/{}.xml", env!("CARGO_MANIFEST_DIR"), fmu.name);
+        let path = format!(
+            "{}/modelDescription/{}.xml",
+            env!("CARGO_MANIFEST_DIR"),
+            fmu.name
+        );
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
         assert!(
             committed == (fmu.model_description)(),
@@ -33,21 +37,44 @@ fn check_model<M: FmuModel>() {
     // Value references unique per base type; names unique.
     let mut seen = std::collections::HashSet::new();
     for v in vars {
-        assert!(seen.insert((v.base_type(), v.value_reference)), "duplicate vr {}", v.value_reference);
+        assert!(
+            seen.insert((v.base_type(), v.value_reference)),
+            "duplicate vr {}",
+            v.value_reference
+        );
         assert!(!v.description.is_empty(), "{} has no description", v.name);
-        if let Kind::Real { unit, display_unit, start, .. } = v.kind {
+        if let Kind::Real {
+            unit,
+            display_unit,
+            start,
+            ..
+        } = v.kind
+        {
             if let Some(d) = display_unit {
-                assert!(unit.display_unit(d).is_some(), "{}: display unit {d} not defined for {}", v.name, unit.name);
+                assert!(
+                    unit.display_unit(d).is_some(),
+                    "{}: display unit {d} not defined for {}",
+                    v.name,
+                    unit.name
+                );
             }
             // Parameters and inputs need a start value; outputs must not have one.
-            assert_eq!(start.is_some(), v.is_known_at_start(), "{} start value", v.name);
+            assert_eq!(
+                start.is_some(),
+                v.is_known_at_start(),
+                "{} start value",
+                v.name
+            );
         }
     }
     let names: std::collections::HashSet<_> = vars.iter().map(|v| v.name).collect();
     assert_eq!(names.len(), vars.len());
     assert_eq!(md.model_variables.variables.len(), vars.len());
     // Every output is listed in <Outputs>, in order.
-    let outputs: Vec<usize> = (0..vars.len()).filter(|&i| vars[i].causality == Causality::Output).map(|i| i + 1).collect();
+    let outputs: Vec<usize> = (0..vars.len())
+        .filter(|&i| vars[i].causality == Causality::Output)
+        .map(|i| i + 1)
+        .collect();
     assert!(xml.contains("<Outputs>"));
     for i in outputs {
         assert!(xml.contains(&format!("<Unknown index=\"{i}\" dependencies=\"\"/>")));
@@ -69,10 +96,15 @@ fn hydraulic_actuator_description_is_consistent() {
         ("nominal_flow", "m3/s"),
         ("load_damping", "N.s/m"),
     ] {
-        let at = xml.find(&format!("name=\"{name}\"")).unwrap_or_else(|| panic!("{name} missing"));
+        let at = xml
+            .find(&format!("name=\"{name}\""))
+            .unwrap_or_else(|| panic!("{name} missing"));
         let rest = &xml[at..];
         let end = rest.find("</ScalarVariable>").unwrap();
-        assert!(rest[..end].contains(&format!("unit=\"{unit}\"")), "{name} unit");
+        assert!(
+            rest[..end].contains(&format!("unit=\"{unit}\"")),
+            "{name} unit"
+        );
     }
 }
 
@@ -82,10 +114,20 @@ fn initial_pressure_a_depends_on_what_alpha_and_pb_depend_on() {
     let vars = HydraulicActuator::variables();
     let idx = |n: &str| vars.iter().position(|v| v.name == n).unwrap();
     let deps = actuator_fmus::model_description::initial_dependencies::<HydraulicActuator>();
-    let (_, d) = deps.iter().find(|(i, _)| *i == idx("pressure_a_start")).unwrap();
-    let mut want = vec![idx("piston_diameter"), idx("rod_diameter"), idx("pressure_b_start")];
+    let (_, d) = deps
+        .iter()
+        .find(|(i, _)| *i == idx("pressure_a_start"))
+        .unwrap();
+    let mut want = vec![
+        idx("piston_diameter"),
+        idx("rod_diameter"),
+        idx("pressure_b_start"),
+    ];
     want.sort();
     assert_eq!(d, &want);
     let (_, d) = deps.iter().find(|(i, _)| *i == idx("velocity")).unwrap();
-    assert!(d.is_empty(), "the load starts at rest whatever the parameters");
+    assert!(
+        d.is_empty(),
+        "the load starts at rest whatever the parameters"
+    );
 }

@@ -1,6 +1,14 @@
 //! The C side of the runtime: pointer and array checks, panic containment,
 //! and status conversion. `export_fmu!` binds these generic functions to the
 //! exported fmi2 symbols of one model's shared library.
+//!
+//! # Safety
+//! Every `unsafe fn` here has the contract of the fmi2 function it
+//! implements: pointer arguments are NULL or valid for the announced
+//! number of elements, and a component is used by one thread at a time.
+//! NULL pointers, unknown components and unknown FMU states are detected
+//! and refused; dangling pointers cannot be.
+#![allow(clippy::missing_safety_doc)]
 
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -47,7 +55,9 @@ pub unsafe fn call<M: FmuModel>(
     if inst.phase() == Phase::Fatal {
         inst.log(
             Level::Fatal,
-            &format!("{function}: the instance is in state Fatal; only fmi2FreeInstance is possible"),
+            &format!(
+                "{function}: the instance is in state Fatal; only fmi2FreeInstance is possible"
+            ),
         );
         return FATAL;
     }
@@ -93,7 +103,12 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str, function: &str) -> C
     }
 }
 
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str, function: &str) -> CallResult<&'a mut [T]> {
+unsafe fn slice_mut<'a, T>(
+    ptr: *mut T,
+    n: usize,
+    what: &str,
+    function: &str,
+) -> CallResult<&'a mut [T]> {
     if n == 0 {
         Ok(&mut [])
     } else if ptr.is_null() {
@@ -149,7 +164,14 @@ pub unsafe fn instantiate<M: FmuModel>(
                 return std::ptr::null_mut();
             }
         };
-        let logger = || Logger::new(functions.logger, functions.componentEnvironment, name, logging_on != 0);
+        let logger = || {
+            Logger::new(
+                functions.logger,
+                functions.componentEnvironment,
+                name,
+                logging_on != 0,
+            )
+        };
         let fail = |message: String| {
             logger().log(Level::Error, &message);
             std::ptr::null_mut()
@@ -166,7 +188,9 @@ pub unsafe fn instantiate<M: FmuModel>(
         };
         let resources = match unsafe { c_str(resource_location) } {
             Some(Ok(s)) => Some(s),
-            Some(Err(_)) => return fail("fmi2Instantiate: fmuResourceLocation is not UTF-8".into()),
+            Some(Err(_)) => {
+                return fail("fmi2Instantiate: fmuResourceLocation is not UTF-8".into())
+            }
             None => None,
         };
         match Instance::<M>::new(logger(), guid, resources) {
@@ -199,7 +223,11 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
             for &p in ptrs {
                 match c_str(p) {
                     Some(Ok(s)) => names.push(s),
-                    _ => return Err(super::CallError::error(format!("{F}: a category is NULL or not UTF-8"))),
+                    _ => {
+                        return Err(super::CallError::error(format!(
+                            "{F}: a category is NULL or not UTF-8"
+                        )))
+                    }
                 }
             }
             inst.set_debug_logging(logging_on != 0, &names)
@@ -227,11 +255,19 @@ pub unsafe fn setup_experiment<M: FmuModel>(
 }
 
 pub unsafe fn enter_initialization_mode<M: FmuModel>(c: fmi2Component) -> fmi2Status {
-    unsafe { call::<M>(c, "fmi2EnterInitializationMode", |i| i.enter_initialization_mode()) }
+    unsafe {
+        call::<M>(c, "fmi2EnterInitializationMode", |i| {
+            i.enter_initialization_mode()
+        })
+    }
 }
 
 pub unsafe fn exit_initialization_mode<M: FmuModel>(c: fmi2Component) -> fmi2Status {
-    unsafe { call::<M>(c, "fmi2ExitInitializationMode", |i| i.exit_initialization_mode()) }
+    unsafe {
+        call::<M>(c, "fmi2ExitInitializationMode", |i| {
+            i.exit_initialization_mode()
+        })
+    }
 }
 
 pub unsafe fn terminate<M: FmuModel>(c: fmi2Component) -> fmi2Status {
@@ -242,7 +278,12 @@ pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
     unsafe { call::<M>(c, "fmi2Reset", |i| i.reset()) }
 }
 
-pub unsafe fn get_real<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usize, values: *mut f64) -> fmi2Status {
+pub unsafe fn get_real<M: FmuModel>(
+    c: fmi2Component,
+    vr: *const u32,
+    n: usize,
+    values: *mut f64,
+) -> fmi2Status {
     const F: &str = "fmi2GetReal";
     unsafe {
         call::<M>(c, F, |inst| {
@@ -257,7 +298,12 @@ pub unsafe fn get_real<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usize, 
     }
 }
 
-pub unsafe fn get_integer<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usize, values: *mut i32) -> fmi2Status {
+pub unsafe fn get_integer<M: FmuModel>(
+    c: fmi2Component,
+    vr: *const u32,
+    n: usize,
+    values: *mut i32,
+) -> fmi2Status {
     const F: &str = "fmi2GetInteger";
     unsafe {
         call::<M>(c, F, |inst| {
@@ -272,7 +318,12 @@ pub unsafe fn get_integer<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usiz
     }
 }
 
-pub unsafe fn get_boolean<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usize, values: *mut i32) -> fmi2Status {
+pub unsafe fn get_boolean<M: FmuModel>(
+    c: fmi2Component,
+    vr: *const u32,
+    n: usize,
+    values: *mut i32,
+) -> fmi2Status {
     const F: &str = "fmi2GetBoolean";
     unsafe {
         call::<M>(c, F, |inst| {
@@ -304,7 +355,12 @@ pub unsafe fn get_string<M: FmuModel>(
     }
 }
 
-pub unsafe fn set_real<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usize, values: *const f64) -> fmi2Status {
+pub unsafe fn set_real<M: FmuModel>(
+    c: fmi2Component,
+    vr: *const u32,
+    n: usize,
+    values: *const f64,
+) -> fmi2Status {
     const F: &str = "fmi2SetReal";
     unsafe {
         call::<M>(c, F, |inst| {
@@ -315,7 +371,12 @@ pub unsafe fn set_real<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usize, 
     }
 }
 
-pub unsafe fn set_integer<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usize, values: *const i32) -> fmi2Status {
+pub unsafe fn set_integer<M: FmuModel>(
+    c: fmi2Component,
+    vr: *const u32,
+    n: usize,
+    values: *const i32,
+) -> fmi2Status {
     const F: &str = "fmi2SetInteger";
     unsafe {
         call::<M>(c, F, |inst| {
@@ -326,7 +387,12 @@ pub unsafe fn set_integer<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usiz
     }
 }
 
-pub unsafe fn set_boolean<M: FmuModel>(c: fmi2Component, vr: *const u32, n: usize, values: *const i32) -> fmi2Status {
+pub unsafe fn set_boolean<M: FmuModel>(
+    c: fmi2Component,
+    vr: *const u32,
+    n: usize,
+    values: *const i32,
+) -> fmi2Status {
     const F: &str = "fmi2SetBoolean";
     unsafe {
         call::<M>(c, F, |inst| {
@@ -374,10 +440,17 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUst
 }
 
 pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    unsafe { call::<M>(c, "fmi2SetFMUstate", |inst| inst.set_state(state as *mut Simulation<M>)) }
+    unsafe {
+        call::<M>(c, "fmi2SetFMUstate", |inst| {
+            inst.set_state(state as *mut Simulation<M>)
+        })
+    }
 }
 
-pub unsafe fn free_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn free_fmu_state<M: FmuModel>(
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     const F: &str = "fmi2FreeFMUstate";
     unsafe {
         call::<M>(c, F, |inst| {
@@ -461,11 +534,23 @@ pub unsafe fn cancel_step<M: FmuModel>(c: fmi2Component) -> fmi2Status {
     unsafe { call::<M>(c, "fmi2CancelStep", |inst| inst.cancel_step()) }
 }
 
-pub unsafe fn get_status<M: FmuModel>(c: fmi2Component, _kind: fmi2StatusKind, _value: *mut fmi2Status) -> fmi2Status {
-    unsafe { call::<M>(c, "fmi2GetStatus", |inst| inst.no_pending_status("fmi2GetStatus")) }
+pub unsafe fn get_status<M: FmuModel>(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    _value: *mut fmi2Status,
+) -> fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2GetStatus", |inst| {
+            inst.no_pending_status("fmi2GetStatus")
+        })
+    }
 }
 
-pub unsafe fn get_real_status<M: FmuModel>(c: fmi2Component, kind: fmi2StatusKind, value: *mut f64) -> fmi2Status {
+pub unsafe fn get_real_status<M: FmuModel>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut f64,
+) -> fmi2Status {
     const F: &str = "fmi2GetRealStatus";
     unsafe {
         call::<M>(c, F, |inst| {
@@ -479,11 +564,23 @@ pub unsafe fn get_real_status<M: FmuModel>(c: fmi2Component, kind: fmi2StatusKin
     }
 }
 
-pub unsafe fn get_integer_status<M: FmuModel>(c: fmi2Component, _kind: fmi2StatusKind, _value: *mut i32) -> fmi2Status {
-    unsafe { call::<M>(c, "fmi2GetIntegerStatus", |inst| inst.no_pending_status("fmi2GetIntegerStatus")) }
+pub unsafe fn get_integer_status<M: FmuModel>(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    _value: *mut i32,
+) -> fmi2Status {
+    unsafe {
+        call::<M>(c, "fmi2GetIntegerStatus", |inst| {
+            inst.no_pending_status("fmi2GetIntegerStatus")
+        })
+    }
 }
 
-pub unsafe fn get_boolean_status<M: FmuModel>(c: fmi2Component, kind: fmi2StatusKind, value: *mut i32) -> fmi2Status {
+pub unsafe fn get_boolean_status<M: FmuModel>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut i32,
+) -> fmi2Status {
     const F: &str = "fmi2GetBooleanStatus";
     unsafe {
         call::<M>(c, F, |inst| {
@@ -502,7 +599,11 @@ pub unsafe fn get_string_status<M: FmuModel>(
     _kind: fmi2StatusKind,
     _value: *mut fmi2String,
 ) -> fmi2Status {
-    unsafe { call::<M>(c, "fmi2GetStringStatus", |inst| inst.no_pending_status("fmi2GetStringStatus")) }
+    unsafe {
+        call::<M>(c, "fmi2GetStringStatus", |inst| {
+            inst.no_pending_status("fmi2GetStringStatus")
+        })
+    }
 }
 
 /// Export the complete FMI 2.0 Co-Simulation function set for one model.
@@ -548,7 +649,9 @@ macro_rules! export_fmu {
                 visible: fmi2Boolean,
                 logging_on: fmi2Boolean,
             ) -> fmi2Component {
-                unsafe { abi::instantiate::<M>(name, ty, guid, resources, functions, visible, logging_on) }
+                unsafe {
+                    abi::instantiate::<M>(name, ty, guid, resources, functions, visible, logging_on)
+                }
             }
             const _: fmi2InstantiateTYPE = Some(fmi2Instantiate);
 
@@ -567,7 +670,9 @@ macro_rules! export_fmu {
                 stop_defined: fmi2Boolean,
                 stop: fmi2Real,
             ) -> fmi2Status {
-                unsafe { abi::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop) }
+                unsafe {
+                    abi::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop)
+                }
             }
             const _: fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
 
@@ -684,19 +789,28 @@ macro_rules! export_fmu {
             const _: fmi2SetStringTYPE = Some(fmi2SetString);
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
                 unsafe { abi::get_fmu_state::<M>(c, s) }
             }
             const _: fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+            ) -> fmi2Status {
                 unsafe { abi::set_fmu_state::<M>(c, s) }
             }
             const _: fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
 
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
                 unsafe { abi::free_fmu_state::<M>(c, s) }
             }
             const _: fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
@@ -744,7 +858,11 @@ macro_rules! export_fmu {
                 _dv_unknown: *mut fmi2Real,
             ) -> fmi2Status {
                 unsafe {
-                    abi::unsupported::<M>(c, "fmi2GetDirectionalDerivative", "providesDirectionalDerivative=false")
+                    abi::unsupported::<M>(
+                        c,
+                        "fmi2GetDirectionalDerivative",
+                        "providesDirectionalDerivative=false",
+                    )
                 }
             }
             const _: fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
@@ -757,7 +875,13 @@ macro_rules! export_fmu {
                 _order: *const fmi2Integer,
                 _value: *const fmi2Real,
             ) -> fmi2Status {
-                unsafe { abi::unsupported::<M>(c, "fmi2SetRealInputDerivatives", "canInterpolateInputs=false") }
+                unsafe {
+                    abi::unsupported::<M>(
+                        c,
+                        "fmi2SetRealInputDerivatives",
+                        "canInterpolateInputs=false",
+                    )
+                }
             }
             const _: fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
 
@@ -769,7 +893,13 @@ macro_rules! export_fmu {
                 _order: *const fmi2Integer,
                 _value: *mut fmi2Real,
             ) -> fmi2Status {
-                unsafe { abi::unsupported::<M>(c, "fmi2GetRealOutputDerivatives", "maxOutputDerivativeOrder=0") }
+                unsafe {
+                    abi::unsupported::<M>(
+                        c,
+                        "fmi2GetRealOutputDerivatives",
+                        "maxOutputDerivativeOrder=0",
+                    )
+                }
             }
             const _: fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);
 

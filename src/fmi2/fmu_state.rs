@@ -13,7 +13,8 @@ const FORMAT_VERSION: u16 = 1;
 const MAX_PAYLOAD: usize = 16 << 20;
 
 pub fn encode<T: Serialize>(model: &str, guid: &str, value: &T) -> Result<Vec<u8>, String> {
-    let payload = postcard::to_stdvec(value).map_err(|e| format!("cannot encode {model} state: {e}"))?;
+    let payload =
+        postcard::to_stdvec(value).map_err(|e| format!("cannot encode {model} state: {e}"))?;
     let mut out = Vec::with_capacity(payload.len() + guid.len() + 24);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
@@ -114,7 +115,10 @@ mod tests {
         for i in 0..bytes.len() {
             let mut flipped = bytes.clone();
             flipped[i] ^= 0x40;
-            assert!(decode::<(f64, Vec<u8>, String)>("M", "guid-1", &flipped).is_err(), "byte {i}");
+            assert!(
+                decode::<(f64, Vec<u8>, String)>("M", "guid-1", &flipped).is_err(),
+                "byte {i}"
+            );
         }
         let err = decode::<(f64, Vec<u8>, String)>("M", "guid-2", &bytes).unwrap_err();
         assert!(err.contains("another model"), "{err}");

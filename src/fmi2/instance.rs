@@ -33,7 +33,13 @@ pub const ANY_LIVE: &[Phase] = &[
     Terminated,
     Error,
 ];
-const GET_PHASES: &[Phase] = &[InitializationMode, StepComplete, StepFailed, Terminated, Error];
+const GET_PHASES: &[Phase] = &[
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+];
 
 /// Status of a rejected or failed call.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -375,7 +381,12 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    fn variable(&self, base: BaseType, vr: u32, function: &str) -> CallResult<&'static Variable<M>> {
+    fn variable(
+        &self,
+        base: BaseType,
+        vr: u32,
+        function: &str,
+    ) -> CallResult<&'static Variable<M>> {
         match self.index.lookup(base, vr) {
             Some(i) => Ok(&M::variables()[i]),
             None => {
@@ -401,7 +412,12 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// fmi2GetXXX for one base type; `out` receives one value per reference.
-    pub fn get(&mut self, base: BaseType, vrs: &[u32], mut out: impl FnMut(usize, Value)) -> CallResult {
+    pub fn get(
+        &mut self,
+        base: BaseType,
+        vrs: &[u32],
+        mut out: impl FnMut(usize, Value),
+    ) -> CallResult {
         let function = get_name(base);
         self.require(function, GET_PHASES)?;
         if self.sim.phase == InitializationMode && !self.sim.initialized {
@@ -426,7 +442,12 @@ impl<M: FmuModel> Instance<M> {
 
     /// fmi2SetXXX: every value is checked before any is applied, so a
     /// rejected call changes nothing.
-    pub fn set(&mut self, base: BaseType, vrs: &[u32], value: impl Fn(usize) -> Value) -> CallResult {
+    pub fn set(
+        &mut self,
+        base: BaseType,
+        vrs: &[u32],
+        value: impl Fn(usize) -> Value,
+    ) -> CallResult {
         let function = set_name(base);
         self.require(function, &[Instantiated, InitializationMode, StepComplete])?;
         let mut touches_parameter = false;
@@ -456,7 +477,13 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    fn apply_all(&self, model: &mut M, base: BaseType, vrs: &[u32], value: &impl Fn(usize) -> Value) {
+    fn apply_all(
+        &self,
+        model: &mut M,
+        base: BaseType,
+        vrs: &[u32],
+        value: &impl Fn(usize) -> Value,
+    ) {
         for (i, &vr) in vrs.iter().enumerate() {
             if let Some(k) = self.index.lookup(base, vr) {
                 apply(&M::variables()[k], model, value(i));
@@ -517,7 +544,9 @@ impl<M: FmuModel> Instance<M> {
             Err(e) => {
                 // The model is unchanged; the master may roll back or reset.
                 self.sim.phase = Error;
-                Err(CallError::error(format!("fmi2DoStep at t = {current}: {e}")))
+                Err(CallError::error(format!(
+                    "fmi2DoStep at t = {current}: {e}"
+                )))
             }
         }
     }
@@ -555,7 +584,11 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    fn owned_state(&self, ptr: *mut Simulation<M>, function: &str) -> CallResult<*mut Simulation<M>> {
+    fn owned_state(
+        &self,
+        ptr: *mut Simulation<M>,
+        function: &str,
+    ) -> CallResult<*mut Simulation<M>> {
         if self.states.contains(&ptr) {
             Ok(ptr)
         } else {
@@ -572,7 +605,11 @@ impl<M: FmuModel> Instance<M> {
             .map_err(|e| CallError::error(format!("fmi2SerializeFMUstate: {e}")))
     }
 
-    pub fn deserialize_state(&mut self, bytes: &[u8], state: &mut *mut Simulation<M>) -> CallResult {
+    pub fn deserialize_state(
+        &mut self,
+        bytes: &[u8],
+        state: &mut *mut Simulation<M>,
+    ) -> CallResult {
         self.require("fmi2DeSerializeFMUstate", ANY_LIVE)?;
         let sim: Simulation<M> = fmu_state::decode(M::NAME, &self.guid, bytes)
             .map_err(|e| CallError::error(format!("fmi2DeSerializeFMUstate: {e}")))?;
@@ -593,7 +630,10 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn terminated_status(&self) -> CallResult<bool> {
-        self.require("fmi2GetBooleanStatus", &[StepComplete, StepFailed, Terminated])?;
+        self.require(
+            "fmi2GetBooleanStatus",
+            &[StepComplete, StepFailed, Terminated],
+        )?;
         Ok(self.sim.phase == Terminated)
     }
 

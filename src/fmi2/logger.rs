@@ -9,9 +9,18 @@ use fmi_sys::fmi2::{
 
 /// Log categories declared in every model description.
 pub const CATEGORIES: &[(&str, &str)] = &[
-    ("logStatusWarning", "Warnings: a call succeeded with a caveat"),
-    ("logStatusError", "Errors: a call was rejected or failed (always logged)"),
-    ("logStatusFatal", "Fatal errors: the instance cannot be used any more"),
+    (
+        "logStatusWarning",
+        "Warnings: a call succeeded with a caveat",
+    ),
+    (
+        "logStatusError",
+        "Errors: a call was rejected or failed (always logged)",
+    ),
+    (
+        "logStatusFatal",
+        "Fatal errors: the instance cannot be used any more",
+    ),
     ("logAll", "Every FMI call, for debugging (needs loggingOn)"),
 ];
 
@@ -97,7 +106,8 @@ impl Logger {
         let category = level.category();
         let always = matches!(level, Level::Error | Level::Fatal);
         let category_on = self.enabled.is_empty() || self.enabled.contains(&category);
-        if !always && !(self.debug_logging && category_on) {
+        let wanted = always || (self.debug_logging && category_on);
+        if !wanted {
             return;
         }
         let message = CString::new(message.replace('\0', " ")).unwrap_or_default();

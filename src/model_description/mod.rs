@@ -80,7 +80,9 @@ fn scalar_variable<M>(v: &Variable<M>) -> ScalarVariable {
                 max: max.map(format_real),
             })
         }
-        Kind::Integer { start, min, max, .. } => {
+        Kind::Integer {
+            start, min, max, ..
+        } => {
             sv.integer = Some(IntegerAttrs {
                 start: start.map(|x| x.to_string()),
                 min: min.map(|x| x.to_string()),
@@ -219,7 +221,10 @@ fn description_without_guid<M: FmuModel>() -> FmiModelDescription {
 /// The model's GUID: a name-based UUID of its declaration.
 pub fn guid<M: FmuModel>() -> String {
     let xml = schema::to_xml(&description_without_guid::<M>());
-    format!("{{{}}}", uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, xml.as_bytes()))
+    format!(
+        "{{{}}}",
+        uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, xml.as_bytes())
+    )
 }
 
 /// The complete modelDescription.xml text.

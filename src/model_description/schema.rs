@@ -2,10 +2,6 @@
 
 use serde::Serialize;
 
-fn is_false(b: &bool) -> bool {
-    !*b
-}
-
 #[derive(Serialize)]
 #[serde(rename = "fmiModelDescription")]
 pub struct FmiModelDescription {
@@ -261,6 +257,5 @@ pub fn to_xml<T: Serialize>(value: &T) -> String {
     value
         .serialize(ser)
         .expect("model description types always serialise");
-    let _ = is_false;
     format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
 }

@@ -28,7 +28,11 @@ fn value_of<M>(v: &Variable<M>, m: &M) -> f64 {
 fn perturbed<M: FmuModel>(base: &M, v: &Variable<M>) -> Vec<M> {
     let mut out = Vec::new();
     match v.kind {
-        Kind::Real { get, set: Some(set), .. } => {
+        Kind::Real {
+            get,
+            set: Some(set),
+            ..
+        } => {
             let x = get(base);
             for dx in [1e-3 * x.abs().max(1e-6), -1e-3 * x.abs().max(1e-6)] {
                 let mut m = base.clone();
@@ -36,14 +40,22 @@ fn perturbed<M: FmuModel>(base: &M, v: &Variable<M>) -> Vec<M> {
                 out.push(m);
             }
         }
-        Kind::Integer { get, set: Some(set), .. } => {
+        Kind::Integer {
+            get,
+            set: Some(set),
+            ..
+        } => {
             for d in [1, -1] {
                 let mut m = base.clone();
                 set(&mut m, get(base) + d);
                 out.push(m);
             }
         }
-        Kind::Boolean { get, set: Some(set), .. } => {
+        Kind::Boolean {
+            get,
+            set: Some(set),
+            ..
+        } => {
             let mut m = base.clone();
             set(&mut m, !get(base));
             out.push(m);

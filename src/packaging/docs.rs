@@ -4,7 +4,9 @@ use crate::fmi2::{Causality, FmuModel, Kind, Variability};
 use crate::model_description::format_real;
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 fn causality(c: Causality) -> &'static str {
@@ -68,7 +70,7 @@ pub fn documentation_html<M: FmuModel>() -> String {
             escape(&unit),
             escape(&display),
             v.start_text().unwrap_or_default(),
-            escape(&format!("{} {range}", v.description).trim().to_string()),
+            escape(format!("{} {range}", v.description).trim()),
         ));
     }
     let refs: String = doc

@@ -47,17 +47,25 @@ pub fn write_fmu(entry: &FmuEntry, lib_dir: &Path, out_dir: &Path) -> Result<Pat
             lib.display()
         )
     })?;
-    std::fs::create_dir_all(out_dir).with_context(|| format!("cannot create {}", out_dir.display()))?;
+    std::fs::create_dir_all(out_dir)
+        .with_context(|| format!("cannot create {}", out_dir.display()))?;
     let path = out_dir.join(format!("{}.fmu", entry.name));
-    let file = std::fs::File::create(&path).with_context(|| format!("cannot create {}", path.display()))?;
+    let file = std::fs::File::create(&path)
+        .with_context(|| format!("cannot create {}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let opts = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644);
     let files: [(String, Vec<u8>); 3] = [
-        ("modelDescription.xml".into(), (entry.model_description)().into_bytes()),
+        (
+            "modelDescription.xml".into(),
+            (entry.model_description)().into_bytes(),
+        ),
         (format!("binaries/linux64/{}.so", entry.name), binary),
-        ("documentation/index.html".into(), (entry.documentation)().into_bytes()),
+        (
+            "documentation/index.html".into(),
+            (entry.documentation)().into_bytes(),
+        ),
     ];
     for (name, data) in files {
         zip.start_file(name.as_str(), opts)?;

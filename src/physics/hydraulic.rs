@@ -108,7 +108,14 @@ impl Parameters {
     }
 
     pub fn initial_state(&self) -> State {
-        [0.0, 0.0, self.pressure_a_start(), self.pressure_b_start, self.position_start, 0.0]
+        [
+            0.0,
+            0.0,
+            self.pressure_a_start(),
+            self.pressure_b_start,
+            self.position_start,
+            0.0,
+        ]
     }
 
     /// Load-cell force F = A_a p_a - A_b p_b.
@@ -218,16 +225,32 @@ impl Parameters {
             }
         }
         if self.rod_diameter >= self.piston_diameter {
-            return Err(("rod_diameter", self.rod_diameter, "must be smaller than piston_diameter"));
+            return Err((
+                "rod_diameter",
+                self.rod_diameter,
+                "must be smaller than piston_diameter",
+            ));
         }
         if !(self.tank_pressure >= CAVITATION_PRESSURE && self.tank_pressure.is_finite()) {
-            return Err(("tank_pressure", self.tank_pressure, "must be at least -1 bar"));
+            return Err((
+                "tank_pressure",
+                self.tank_pressure,
+                "must be at least -1 bar",
+            ));
         }
         if !(self.supply_pressure > self.tank_pressure && self.supply_pressure.is_finite()) {
-            return Err(("supply_pressure", self.supply_pressure, "must exceed tank_pressure"));
+            return Err((
+                "supply_pressure",
+                self.supply_pressure,
+                "must exceed tank_pressure",
+            ));
         }
         if !(0.0..=self.stroke).contains(&self.position_start) {
-            return Err(("position_start", self.position_start, "must lie within the stroke [0, stroke]"));
+            return Err((
+                "position_start",
+                self.position_start,
+                "must lie within the stroke [0, stroke]",
+            ));
         }
         let p_max = self.supply_pressure / self.alpha().max(1.0);
         if !(CAVITATION_PRESSURE..=p_max).contains(&self.pressure_b_start) {

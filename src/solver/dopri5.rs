@@ -60,9 +60,30 @@ const A: [[f64; 6]; 7] = [
     [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
     [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-    [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
-    [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
-    [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
 ];
 /// 5th-order weights minus 4th-order weights: the error estimate.
 const E: [f64; 7] = [
@@ -104,7 +125,10 @@ pub fn integrate<const N: usize>(
         let last = h >= remaining * (1.0 - 1e-12);
         let h_try = if last { remaining } else { h.min(tol.max_step) };
         if h_try < 1e-14 * t1.abs().max(1.0) && !last {
-            return Err(SolverError::StepSizeUnderflow { time: t, step: h_try });
+            return Err(SolverError::StepSizeUnderflow {
+                time: t,
+                step: h_try,
+            });
         }
         steps += 1;
         if steps > tol.max_steps {
@@ -150,14 +174,22 @@ pub fn integrate<const N: usize>(
             state = y_new;
             k[0] = f(t, &state);
             ctl.accepted += 1;
-            let grow = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
+            let grow = if err == 0.0 {
+                5.0
+            } else {
+                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+            };
             // A short final step to hit t1 says nothing about the step the dynamics allow.
             if !last || h_try >= h * 0.5 {
                 h = h_try * grow;
             }
         } else {
             ctl.rejected += 1;
-            let shrink = if err.is_finite() { (0.9 * err.powf(-0.2)).clamp(0.1, 0.9) } else { 0.1 };
+            let shrink = if err.is_finite() {
+                (0.9 * err.powf(-0.2)).clamp(0.1, 0.9)
+            } else {
+                0.1
+            };
             h = h_try * shrink;
             if h < 1e-15 * t1.abs().max(1.0) {
                 return Err(SolverError::StepSizeUnderflow { time: t, step: h });
@@ -189,7 +221,16 @@ mod tests {
         let w = 7.0;
         let mut y = [1.0, 0.0];
         let mut ctl = StepControl::default();
-        integrate(|_, y| [y[1], -w * w * y[0]], |_| {}, 0.0, 3.0, &mut y, &mut ctl, &tol(1e-8)).unwrap();
+        integrate(
+            |_, y| [y[1], -w * w * y[0]],
+            |_| {},
+            0.0,
+            3.0,
+            &mut y,
+            &mut ctl,
+            &tol(1e-8),
+        )
+        .unwrap();
         assert!((y[0] - (w * 3.0f64).cos()).abs() < 1e-6, "{}", y[0]);
         assert!((y[1] + w * (w * 3.0f64).sin()).abs() < 1e-5);
     }
@@ -200,7 +241,16 @@ mod tests {
         let run = |rtol: f64| {
             let mut y = [1.0];
             let mut ctl = StepControl::default();
-            integrate(|_, y| [-y[0]], |_| {}, 0.0, 5.0, &mut y, &mut ctl, &tol(rtol)).unwrap();
+            integrate(
+                |_, y| [-y[0]],
+                |_| {},
+                0.0,
+                5.0,
+                &mut y,
+                &mut ctl,
+                &tol(rtol),
+            )
+            .unwrap();
             (y[0] - (-5.0f64).exp()).abs()
         };
         assert!(run(1e-9) * 100.0 < run(1e-6));
