@@ -385,3 +385,58 @@ fn error_state_recovers_by_restoring_an_fmu_state() {
         abi::free_instance::<H>(c);
     }
 }
+
+#[test]
+fn damaged_or_foreign_serialised_states_are_refused() {
+    let c = in_state("serial", S::StepComplete);
+    unsafe {
+        let mut state: fmi2FMUstate = null_mut();
+        assert_eq!(abi::get_fmu_state::<H>(c, &mut state), OK);
+        let mut size = 0usize;
+        assert_eq!(abi::serialized_fmu_state_size::<H>(c, state, &mut size), OK);
+        let mut bytes = vec![0 as fmi2Byte; size];
+        assert_eq!(
+            abi::serialize_fmu_state::<H>(c, state, bytes.as_mut_ptr(), size),
+            OK
+        );
+        let try_load = |data: &[fmi2Byte]| {
+            let mut out: fmi2FMUstate = null_mut();
+            let st = abi::deserialize_fmu_state::<H>(c, data.as_ptr(), data.len(), &mut out);
+            (st, out)
+        };
+        let (st, good) = try_load(&bytes);
+        assert_eq!(st, OK);
+        assert!(!good.is_null());
+        for cut in [0, 1, 8, size / 2, size - 1] {
+            let (st, out) = try_load(&bytes[..cut]);
+            assert_eq!(st, ERROR, "truncated to {cut}");
+            assert!(out.is_null());
+        }
+        let mut longer = bytes.clone();
+        longer.extend_from_slice(&[0; 7]);
+        assert_eq!(try_load(&longer).0, ERROR);
+        let mut corrupt = bytes.clone();
+        corrupt[size / 2] ^= 0x11;
+        assert_eq!(try_load(&corrupt).0, ERROR);
+        assert!(last_message("serial").contains("checksum"));
+        // Same bytes, another model's GUID: patch the GUID inside the envelope.
+        let mut foreign = bytes.clone();
+        let g = guid::<H>();
+        let at = foreign
+            .windows(g.len())
+            .position(|w| w.iter().map(|&b| b as u8).eq(g.bytes()))
+            .unwrap();
+        foreign[at + 1] = if foreign[at + 1] as u8 == b'0' {
+            b'1'
+        } else {
+            b'0'
+        } as fmi2Byte;
+        assert_eq!(try_load(&foreign).0, ERROR);
+        assert!(last_message("serial").contains("another model"));
+        assert_eq!(
+            abi::deserialize_fmu_state::<H>(c, null(), 10, &mut state),
+            ERROR
+        );
+        abi::free_instance::<H>(c);
+    }
+}
