@@ -25,6 +25,6 @@ def test_validates_and_runs_default_experiment(name):
     assert md.guid in committed
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
     r = simulate_fmu(path, output=outputs)
-    assert r["time"][-1] == pytest.approx(md.defaultExperiment.stopTime)
+    assert r["time"][-1] == pytest.approx(float(md.defaultExperiment.stopTime))
     for o in outputs:
         assert np.all(np.isfinite(r[o])), o
