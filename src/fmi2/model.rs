@@ -70,4 +70,8 @@ pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'sta
     fn initialize(&mut self) -> Result<(), ModelError>;
     /// Advance from `time` by `step` seconds with inputs held constant.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError>;
+
+    /// The relative tolerance a master passed to fmi2SetupExperiment, for
+    /// models with an error-controlled integrator.
+    fn set_tolerance(&mut self, _relative: f64) {}
 }

@@ -15,7 +15,12 @@ pub struct HydraulicActuator {
     pub u: Inputs,
     pub s: State,
     pub solver: StepControl,
+    /// Relative tolerance from fmi2SetupExperiment; 0 = the default.
+    pub rtol: f64,
 }
+
+/// Default relative tolerance, also the DefaultExperiment's.
+pub const DEFAULT_RTOL: f64 = 1e-7;
 
 /// Integrator settings: relative 1e-7, absolute per state component.
 pub const TOLERANCES: Tolerances<6> = Tolerances {
@@ -158,6 +163,21 @@ static VARIABLES: &[Variable<H>] = &[
         .describe("alpha = A_b / A_a"),
 ];
 
+impl HydraulicActuator {
+    /// TOLERANCES scaled to the master's relative tolerance, if it gave one.
+    fn tolerances(&self) -> Tolerances<6> {
+        if self.rtol == 0.0 {
+            return TOLERANCES;
+        }
+        let scale = self.rtol / DEFAULT_RTOL;
+        Tolerances {
+            rtol: self.rtol,
+            atol: TOLERANCES.atol.map(|a| a * scale),
+            ..TOLERANCES
+        }
+    }
+}
+
 impl FmuModel for HydraulicActuator {
     const NAME: &'static str = "HydraulicActuator";
     const DESCRIPTION: &'static str =
@@ -165,7 +185,7 @@ impl FmuModel for HydraulicActuator {
     const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
         start_time: 0.0,
         stop_time: 0.3,
-        tolerance: 1e-7,
+        tolerance: DEFAULT_RTOL,
         step_size: 1e-4,
     };
 
@@ -197,7 +217,13 @@ impl FmuModel for HydraulicActuator {
         Ok(())
     }
 
+    fn set_tolerance(&mut self, relative: f64) {
+        // Tighter than 1e-12 is below rounding; looser than 1e-3 is not a simulation.
+        self.rtol = relative.clamp(1e-12, 1e-3);
+    }
+
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
+        let tol = self.tolerances();
         let (p, u) = (&self.p, &self.u);
         solver::integrate(
             |_, s| p.derivatives(u, s),
@@ -206,7 +232,7 @@ impl FmuModel for HydraulicActuator {
             time + step,
             &mut self.s,
             &mut self.solver,
-            &TOLERANCES,
+            &tol,
         )
         .map_err(|e| ModelError::new(e.to_string()))
     }

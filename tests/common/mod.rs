@@ -25,8 +25,13 @@ impl<M: FmuModel> Sim<M> {
     }
 
     pub fn try_new(params: &[(&str, f64)]) -> Result<Self, String> {
+        Self::with_tolerance(params, None)
+    }
+
+    /// As `try_new`, passing a relative tolerance to fmi2SetupExperiment.
+    pub fn with_tolerance(params: &[(&str, f64)], tolerance: Option<f64>) -> Result<Self, String> {
         let mut inst = Instance::<M>::in_process("test");
-        inst.setup_experiment(None, 0.0, None).unwrap();
+        inst.setup_experiment(tolerance, 0.0, None).unwrap();
         inst.enter_initialization_mode().unwrap();
         for (name, value) in params {
             inst.set(BaseType::Real, &[vr::<M>(name)], |_| Value::Real(*value))
