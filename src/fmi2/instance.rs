@@ -716,6 +716,26 @@ fn check_value<M>(var: &Variable<M>, value: Value, function: &str) -> CallResult
             }
             Ok(())
         }
+        (
+            Kind::Integer {
+                enumeration: Some(e),
+                ..
+            },
+            Value::Integer(v),
+        ) => {
+            if e.item(v).is_none() {
+                return bad(format!(
+                    "{v} is not an item of {} ({})",
+                    e.name,
+                    e.items
+                        .iter()
+                        .map(|(n, val, _)| format!("{val} = {n}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ));
+            }
+            Ok(())
+        }
         (Kind::Integer { min, max, .. }, Value::Integer(v)) => {
             if min.is_some_and(|lo| v < lo) || max.is_some_and(|hi| v > hi) {
                 return bad(format!(

@@ -9,4 +9,4 @@ pub mod variables;
 
 pub use instance::{CallError, Instance, Phase};
 pub use model::{DefaultExperiment, Documentation, FmuModel, ModelError};
-pub use variables::{BaseType, Causality, Kind, Variability, Variable};
+pub use variables::{BaseType, Causality, Enumeration, Kind, Variability, Variable};

@@ -31,18 +31,34 @@ pub enum Kind<M> {
         min: Option<f64>,
         max: Option<f64>,
     },
+    /// An Integer, or an Enumeration when `enumeration` is set (both are
+    /// read and written with fmi2Get/SetInteger).
     Integer {
         get: fn(&M) -> i32,
         set: Option<fn(&mut M, i32)>,
         start: Option<i32>,
         min: Option<i32>,
         max: Option<i32>,
+        enumeration: Option<&'static Enumeration>,
     },
     Boolean {
         get: fn(&M) -> bool,
         set: Option<fn(&mut M, bool)>,
         start: Option<bool>,
     },
+}
+
+/// An FMI enumeration type: its name and (item name, value, description).
+#[derive(Debug)]
+pub struct Enumeration {
+    pub name: &'static str,
+    pub items: &'static [(&'static str, i32, &'static str)],
+}
+
+impl Enumeration {
+    pub fn item(&self, value: i32) -> Option<&'static str> {
+        self.items.iter().find(|i| i.1 == value).map(|i| i.0)
+    }
 }
 
 /// One scalar variable of a model, declared once.
@@ -126,6 +142,7 @@ impl<M> Variable<M> {
                 start: None,
                 min: None,
                 max: None,
+                enumeration: None,
             },
         )
     }
@@ -228,6 +245,14 @@ impl<M> Variable<M> {
         self
     }
 
+    /// Make an Integer variable an Enumeration of `e`.
+    pub const fn enumeration(mut self, e: &'static Enumeration) -> Self {
+        if let Kind::Integer { enumeration, .. } = &mut self.kind {
+            *enumeration = Some(e);
+        }
+        self
+    }
+
     pub const fn range_int(mut self, lo: i32, hi: i32) -> Self {
         if let Kind::Integer { min, max, .. } = &mut self.kind {
             *min = Some(lo);
@@ -267,7 +292,12 @@ impl<M> Variable<M> {
     pub fn start_text(&self) -> Option<String> {
         match self.kind {
             Kind::Real { start, .. } => start.map(crate::model_description::format_real),
-            Kind::Integer { start, .. } => start.map(|v| v.to_string()),
+            Kind::Integer {
+                start, enumeration, ..
+            } => start.map(|v| match enumeration.and_then(|e| e.item(v)) {
+                Some(item) => format!("{v} ({item})"),
+                None => v.to_string(),
+            }),
             Kind::Boolean { start, .. } => start.map(|v| v.to_string()),
         }
     }

@@ -61,6 +61,7 @@ fn scalar_variable<M>(v: &Variable<M>) -> ScalarVariable {
         real: None,
         integer: None,
         boolean: None,
+        enumeration: None,
     };
     match v.kind {
         Kind::Real {
@@ -150,19 +151,47 @@ fn unit_definitions(units: &[&Unit]) -> UnitDefinitions {
     }
 }
 
-fn type_definitions(units: &[&Unit]) -> TypeDefinitions {
-    TypeDefinitions {
-        simple_type: units
-            .iter()
-            .map(|u| SimpleType {
-                name: u.quantity.into(),
-                real: SimpleReal {
-                    quantity: u.quantity.into(),
-                    unit: u.name.into(),
-                },
-            })
-            .collect(),
+fn type_definitions<M>(units: &[&Unit], vars: &[Variable<M>]) -> TypeDefinitions {
+    let mut simple_type: Vec<SimpleType> = units
+        .iter()
+        .map(|u| SimpleType {
+            name: u.quantity.into(),
+            description: None,
+            real: Some(SimpleReal {
+                quantity: u.quantity.into(),
+                unit: u.name.into(),
+            }),
+            enumeration: None,
+        })
+        .collect();
+    let mut seen = BTreeSet::new();
+    for v in vars {
+        if let Kind::Integer {
+            enumeration: Some(e),
+            ..
+        } = v.kind
+        {
+            if seen.insert(e.name) {
+                simple_type.push(SimpleType {
+                    name: e.name.into(),
+                    description: None,
+                    real: None,
+                    enumeration: Some(SimpleEnumeration {
+                        item: e
+                            .items
+                            .iter()
+                            .map(|(name, value, description)| EnumerationItem {
+                                name: (*name).into(),
+                                value: *value,
+                                description: (*description).into(),
+                            })
+                            .collect(),
+                    }),
+                });
+            }
+        }
     }
+    TypeDefinitions { simple_type }
 }
 
 /// Everything but the GUID and the model structure.
@@ -195,7 +224,7 @@ fn description_without_guid<M: FmuModel>() -> FmiModelDescription {
             provides_directional_derivative: false,
         },
         unit_definitions: unit_definitions(&units),
-        type_definitions: type_definitions(&units),
+        type_definitions: type_definitions(&units, vars),
         log_categories: LogCategories {
             category: CATEGORIES
                 .iter()

@@ -123,8 +123,28 @@ pub struct TypeDefinitions {
 pub struct SimpleType {
     #[serde(rename = "@name")]
     pub name: String,
-    #[serde(rename = "Real")]
-    pub real: SimpleReal,
+    #[serde(rename = "@description", skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    #[serde(rename = "Real", skip_serializing_if = "Option::is_none")]
+    pub real: Option<SimpleReal>,
+    #[serde(rename = "Enumeration", skip_serializing_if = "Option::is_none")]
+    pub enumeration: Option<SimpleEnumeration>,
+}
+
+#[derive(Serialize)]
+pub struct SimpleEnumeration {
+    #[serde(rename = "Item")]
+    pub item: Vec<EnumerationItem>,
+}
+
+#[derive(Serialize)]
+pub struct EnumerationItem {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "@value")]
+    pub value: i32,
+    #[serde(rename = "@description")]
+    pub description: String,
 }
 
 #[derive(Serialize)]
@@ -187,6 +207,16 @@ pub struct ScalarVariable {
     pub integer: Option<IntegerAttrs>,
     #[serde(rename = "Boolean", skip_serializing_if = "Option::is_none")]
     pub boolean: Option<BooleanAttrs>,
+    #[serde(rename = "Enumeration", skip_serializing_if = "Option::is_none")]
+    pub enumeration: Option<EnumerationAttrs>,
+}
+
+#[derive(Serialize)]
+pub struct EnumerationAttrs {
+    #[serde(rename = "@declaredType")]
+    pub declared_type: String,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    pub start: Option<String>,
 }
 
 #[derive(Serialize)]
