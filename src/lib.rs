@@ -7,7 +7,12 @@
 //! * `packaging`: .fmu archives with generated documentation
 //! * `physics`, `solver`: plant equations and their integrator
 //! * `models`: FMU model types binding physics to a declaration
+//! * `analysis`: polynomials, transfer functions with exact delays, margins,
+//!   step responses, and the SEA loop analysis of seed 002
+//! * `control`: controller design (critically damped SEA gains, seed 002)
 
+pub mod analysis;
+pub mod control;
 pub mod fmi2;
 pub mod model_description;
 pub mod models;

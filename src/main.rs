@@ -1,4 +1,7 @@
-//! Command-line tool: generate model descriptions and package the FMUs.
+//! Command-line tool: generate model descriptions, package the FMUs, and
+//! print the SEA analyses of seed 002 (`table1`, `gain-scale`).
+
+mod cli_sea;
 
 use std::path::PathBuf;
 
@@ -36,6 +39,10 @@ enum Command {
         #[arg(long, default_value = "dist")]
         out: PathBuf,
     },
+    /// Table I of seed 002: critically damped SEA gains and phase margins next to the paper's.
+    Table1(cli_sea::Table1Args),
+    /// Gain-scale trade-off of seed 002 Fig. 5a: phase margin, settling time, overshoot vs GS.
+    GainScale(cli_sea::GainScaleArgs),
 }
 
 fn main() -> Result<()> {
@@ -48,6 +55,8 @@ fn main() -> Result<()> {
             }
             Ok(())
         }
+        Command::Table1(args) => cli_sea::table1(&args),
+        Command::GainScale(args) => cli_sea::gain_scale(&args),
     }
 }
 

@@ -137,3 +137,17 @@ impl Unit {
         self.display.iter().find(|d| d.name == name)
     }
 }
+
+// Controller gains of seed 002 Fig. 3 (current per torque, and per torque rate).
+pub const AMPERE_PER_NEWTON_METRE: Unit = unit(
+    "A/(N.m)",
+    "TorqueToCurrentGain",
+    [-1, -2, 2, 1, 0, 0, 0, 0],
+    &[],
+);
+pub const AMPERE_SECOND_PER_NEWTON_METRE: Unit = unit(
+    "A.s/(N.m)",
+    "TorqueRateToCurrentGain",
+    [-1, -2, 3, 1, 0, 0, 0, 0],
+    &[],
+);

@@ -5,7 +5,9 @@ use std::str::FromStr;
 
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind};
 use actuator_fmus::model_description::{guid, model_description_xml};
-use actuator_fmus::models::HydraulicActuator;
+use actuator_fmus::models::{
+    ElectricActuator, HydraulicActuator, SeaImpedanceController, SeaPlant,
+};
 use actuator_fmus::packaging::all_fmus;
 use fmi::fmi2::schema::Fmi2ModelDescription;
 
@@ -82,8 +84,20 @@ fn check_model<M: FmuModel>() {
 }
 
 #[test]
-fn hydraulic_actuator_description_is_consistent() {
+fn every_model_description_is_consistent() {
     check_model::<HydraulicActuator>();
+    check_model::<ElectricActuator>();
+    check_model::<SeaPlant>();
+    check_model::<SeaImpedanceController>();
+    assert_eq!(
+        all_fmus().len(),
+        4,
+        "a new FMU needs a check_model line here"
+    );
+}
+
+#[test]
+fn hydraulic_actuator_description_is_consistent() {
     // SPEC names and units a master relies on.
     let xml = model_description_xml::<HydraulicActuator>();
     for (name, unit) in [

@@ -65,6 +65,28 @@ fn perturbed<M: FmuModel>(base: &M, v: &Variable<M>) -> Vec<M> {
     out
 }
 
+/// Every Real known moved off its start value by a different amount (zeros
+/// become small, distinct values), so differences of knowns are not zero.
+fn generic_point<M: FmuModel>(start: &M) -> M {
+    let mut m = start.clone();
+    for (k, v) in M::variables().iter().enumerate() {
+        if !v.is_known_at_start() {
+            continue;
+        }
+        if let Kind::Real {
+            get,
+            set: Some(set),
+            ..
+        } = v.kind
+        {
+            let x = get(&m);
+            let f = 1.0 + 0.01 * (k % 7 + 1) as f64;
+            set(&mut m, if x == 0.0 { 1e-3 * f } else { x * f });
+        }
+    }
+    m
+}
+
 /// For each initial unknown (by variable index), the indices of the knowns it depends on.
 pub fn initial_dependencies<M: FmuModel>() -> Vec<(usize, Vec<usize>)> {
     let vars = M::variables();
@@ -76,23 +98,33 @@ pub fn initial_dependencies<M: FmuModel>() -> Vec<(usize, Vec<usize>)> {
             )
         })
         .collect();
-    let base = Simulation::<M>::with_start_values().model;
-    let reference = initial_values(&base, &unknowns).expect("start values must initialise");
+    let start = Simulation::<M>::with_start_values().model;
     let mut deps = vec![Vec::new(); unknowns.len()];
-    for (k, known) in vars.iter().enumerate() {
-        if !known.is_known_at_start() {
+    // A dependency can vanish at one point (a spring torque at zero
+    // deflection does not change with the stiffness); a second, generic
+    // point catches those.
+    for base in [start.clone(), generic_point(&start)] {
+        let Some(reference) = initial_values(&base, &unknowns) else {
             continue;
-        }
-        let changed = perturbed(&base, known)
-            .iter()
-            .find_map(|m| initial_values(m, &unknowns));
-        if let Some(values) = changed {
-            for (u, (a, b)) in values.iter().zip(&reference).enumerate() {
-                if a != b {
-                    deps[u].push(k);
+        };
+        for (k, known) in vars.iter().enumerate() {
+            if !known.is_known_at_start() {
+                continue;
+            }
+            let changed = perturbed(&base, known)
+                .iter()
+                .find_map(|m| initial_values(m, &unknowns));
+            if let Some(values) = changed {
+                for (u, (a, b)) in values.iter().zip(&reference).enumerate() {
+                    if a != b && !deps[u].contains(&k) {
+                        deps[u].push(k);
+                    }
                 }
             }
         }
+    }
+    for d in &mut deps {
+        d.sort_unstable();
     }
     unknowns.into_iter().zip(deps).collect()
 }

@@ -9,7 +9,10 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 
 use crate::fmi2::FmuModel;
+use crate::models::ElectricActuator;
 use crate::models::HydraulicActuator;
+use crate::models::SeaImpedanceController;
+use crate::models::SeaPlant;
 
 pub use docs::documentation_html;
 
@@ -30,7 +33,12 @@ fn entry<M: FmuModel>() -> FmuEntry {
 
 /// Every FMU the project builds.
 pub fn all_fmus() -> Vec<FmuEntry> {
-    vec![entry::<HydraulicActuator>()]
+    vec![
+        entry::<HydraulicActuator>(),
+        entry::<ElectricActuator>(),
+        entry::<SeaPlant>(),
+        entry::<SeaImpedanceController>(),
+    ]
 }
 
 /// The cdylib cargo builds for an FMU (its [lib] name is the model identifier).

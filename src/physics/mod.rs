@@ -1,3 +1,5 @@
 //! Plant physics, free of any FMI types.
 
+pub mod electric;
 pub mod hydraulic;
+pub mod sea;

@@ -1,0 +1,198 @@
+//! The ElectricActuator FMU: declaration of its variables and the
+//! integration of `physics::electric` over one communication step.
+
+use serde::{Deserialize, Serialize};
+
+use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Variable};
+use crate::physics::electric::{self, Inputs, Parameters, State};
+use crate::solver::{self, StepControl, Tolerances};
+use crate::units::*;
+use crate::{real_out, real_var};
+
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct ElectricActuator {
+    pub p: Parameters,
+    pub u: Inputs,
+    pub s: State,
+    pub solver: StepControl,
+    /// Relative tolerance from fmi2SetupExperiment; 0 = the default.
+    pub rtol: f64,
+    /// Current at the last communication point, with the voltage held over
+    /// the step that ended there. Stored rather than computed on get so that
+    /// no output depends directly on an input (the model structure says so).
+    pub current: f64,
+}
+
+/// Default relative tolerance, also the DefaultExperiment's.
+pub const DEFAULT_RTOL: f64 = 1e-7;
+
+/// Integrator settings: relative 1e-7, absolute per state component.
+pub const TOLERANCES: Tolerances<4> = Tolerances {
+    rtol: DEFAULT_RTOL,
+    // torque [N.m], motor velocity [rad/s], load angle [rad], load velocity [rad/s]
+    atol: [1e-6, 1e-6, 1e-10, 1e-8],
+    max_step: 1e-3,
+    max_steps: 2_000_000,
+};
+
+type E = ElectricActuator;
+
+static VARIABLES: &[Variable<E>] = &[
+    // Inputs
+    real_var!(E, "voltage", 0, VOLT, u.voltage)
+        .input(0.0)
+        .describe("Motor voltage V; clamped to [-voltage_limit, voltage_limit]; positive turns the load in the positive direction"),
+    real_var!(E, "external_torque", 1, NEWTON_METRE, u.external_torque)
+        .input(0.0)
+        .describe("External torque on the load, positive in the positive direction"),
+    // Outputs
+    real_out!(E, "torque", 10, NEWTON_METRE, |m: &E| m.s[electric::TORQUE])
+        .output()
+        .describe("Torque transmitted to the load T_l = K_te (theta_m / N - theta_l), seed 000 H(17)"),
+    real_out!(E, "angle", 11, RADIAN, |m: &E| m.s[electric::ANGLE])
+        .output()
+        .display("deg")
+        .describe("Load (joint) angle theta_l; 0 at the start"),
+    real_out!(E, "angular_velocity", 12, RADIAN_PER_SECOND, |m: &E| m.s[electric::VELOCITY])
+        .output()
+        .display("deg/s")
+        .describe("Load (joint) angular velocity theta_l'"),
+    real_out!(E, "motor_angle", 13, RADIAN, |m: &E| m.p.motor_angle(&m.s))
+        .output()
+        .display("deg")
+        .describe("Rotor angle theta_m, before the gear; 0 at the start"),
+    real_out!(E, "motor_velocity", 14, RADIAN_PER_SECOND, |m: &E| m.s[electric::MOTOR_VELOCITY])
+        .output()
+        .display("deg/s")
+        .describe("Rotor angular velocity theta_m', before the gear"),
+    real_out!(E, "current", 15, AMPERE, |m: &E| m.current)
+        .output()
+        .describe("Motor current I = (V - K_w theta_m') / R with the voltage held over the last step"),
+    // Parameters
+    real_var!(E, "gear_ratio", 100, ONE, p.gear_ratio)
+        .parameter(100.0)
+        .range(Some(0.0), None)
+        .describe("Harmonic-drive reduction ratio N, motor turns per load turn (seed 000: 100)"),
+    real_var!(E, "transmission_stiffness", 101, NEWTON_METRE_PER_RADIAN, p.transmission_stiffness)
+        .parameter(2.7e4)
+        .range(Some(0.0), None)
+        .describe("Torsional stiffness K_te of the transmission, load side (seed 000: 2.7e4 N.m/rad)"),
+    real_var!(E, "motor_inertia", 102, KILOGRAM_SQUARE_METRE, p.motor_inertia)
+        .parameter(4.0e-5)
+        .range(Some(0.0), None)
+        .describe("Rotor inertia J_m, motor side"),
+    real_var!(E, "motor_damping", 103, NEWTON_METRE_SECOND_PER_RADIAN, p.motor_damping)
+        .parameter(1.0e-4)
+        .range(Some(0.0), None)
+        .describe("Viscous friction B_m of rotor and gear box, motor side"),
+    real_var!(E, "torque_constant", 104, NEWTON_METRE_PER_AMPERE, p.torque_constant)
+        .parameter(0.1)
+        .range(Some(0.0), None)
+        .describe("Motor torque constant K_i"),
+    real_var!(E, "back_emf_constant", 105, VOLT_SECOND_PER_RADIAN, p.back_emf_constant)
+        .parameter(0.1)
+        .range(Some(0.0), None)
+        .describe("Motor back-emf constant K_w"),
+    real_var!(E, "resistance", 106, OHM, p.resistance)
+        .parameter(1.0)
+        .range(Some(0.0), None)
+        .describe("Winding resistance R"),
+    real_var!(E, "voltage_limit", 107, VOLT, p.voltage_limit)
+        .parameter(48.0)
+        .range(Some(0.0), None)
+        .describe("Supply voltage: the voltage input is clamped to plus or minus this value"),
+    real_var!(E, "load_inertia", 108, KILOGRAM_SQUARE_METRE, p.load_inertia)
+        .parameter(1.0)
+        .range(Some(0.0), None)
+        .describe("Load inertia J_l, load side (seed 000 Fig. 6: 1 kg.m2)"),
+    real_var!(E, "load_damping", 109, NEWTON_METRE_SECOND_PER_RADIAN, p.load_damping)
+        .parameter(1.0)
+        .range(Some(0.0), None)
+        .describe("Viscous load damping B_l, load side (seed 000 Fig. 6: 1 N.m.s/rad)"),
+    // Calculated parameters
+    real_out!(E, "stall_torque", 200, NEWTON_METRE, |m: &E| m.p.stall_torque())
+        .calculated()
+        .describe("Load torque with the motor stalled at voltage_limit, N K_i V_max / R"),
+    real_out!(E, "resonance_frequency", 201, RADIAN_PER_SECOND, |m: &E| m
+        .p
+        .resonance_frequency())
+    .calculated()
+    .describe("Undamped transmission resonance sqrt(K_te (J_m N^2 + J_l) / (J_m N^2 J_l))"),
+];
+
+impl ElectricActuator {
+    /// TOLERANCES scaled to the master's relative tolerance, if it gave one.
+    fn tolerances(&self) -> Tolerances<4> {
+        if self.rtol == 0.0 {
+            return TOLERANCES;
+        }
+        let scale = self.rtol / DEFAULT_RTOL;
+        Tolerances {
+            rtol: self.rtol,
+            atol: TOLERANCES.atol.map(|a| a * scale),
+            ..TOLERANCES
+        }
+    }
+}
+
+impl FmuModel for ElectricActuator {
+    const NAME: &'static str = "ElectricActuator";
+    const DESCRIPTION: &'static str =
+        "DC motor driving an inertial load through an elastic harmonic drive (HyQ HAA joint, seed 000)";
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
+        start_time: 0.0,
+        stop_time: 0.3,
+        tolerance: DEFAULT_RTOL,
+        step_size: 1e-4,
+    };
+
+    fn variables() -> &'static [Variable<Self>] {
+        VARIABLES
+    }
+
+    fn documentation() -> Documentation {
+        Documentation {
+            body_html: include_str!("electric_actuator.html"),
+            references: &[
+                "T. Boaventura, M. Focchi, M. Frigerio, J. Buchli, C. Semini, G. A. Medrano-Cerda, D. G. Caldwell, \
+                 \"On the role of load motion compensation in high-performance force control\", IEEE/RSJ IROS 2012 (seed 000).",
+                "E. Hairer, S. P. Nørsett, G. Wanner, Solving Ordinary Differential Equations I, Springer, 1993 (Dormand–Prince 5(4)).",
+            ],
+        }
+    }
+
+    fn validate(&self) -> Result<(), ModelError> {
+        self.p
+            .validate()
+            .map_err(|(name, value, why)| ModelError::parameter(name, value, why))
+    }
+
+    fn initialize(&mut self) -> Result<(), ModelError> {
+        self.s = self.p.initial_state();
+        self.solver = StepControl::default();
+        self.current = self.p.current(&self.u, &self.s);
+        Ok(())
+    }
+
+    fn set_tolerance(&mut self, relative: f64) {
+        // Tighter than 1e-12 is below rounding; looser than 1e-3 is not a simulation.
+        self.rtol = relative.clamp(1e-12, 1e-3);
+    }
+
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
+        let tol = self.tolerances();
+        let (p, u) = (&self.p, &self.u);
+        solver::integrate(
+            |_, s| p.derivatives(u, s),
+            |_| {},
+            time,
+            time + step,
+            &mut self.s,
+            &mut self.solver,
+            &tol,
+        )
+        .map_err(|e| ModelError::new(e.to_string()))?;
+        self.current = self.p.current(&self.u, &self.s);
+        Ok(())
+    }
+}

@@ -1,0 +1,152 @@
+//! The SeaPlant FMU: declaration of its variables and the exact
+//! zero-order-hold step of `physics::sea` over one communication step.
+
+use serde::{Deserialize, Serialize};
+
+use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Variable};
+use crate::physics::sea::{self, Inputs, Parameters, State, StepMap};
+use crate::units::*;
+use crate::{real_out, real_var};
+
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct SeaPlant {
+    pub p: Parameters,
+    pub u: Inputs,
+    pub s: State,
+    /// Phi and Gamma of the last step size. A pure function of the
+    /// parameters and the step, so it is rebuilt after a restore instead of
+    /// being serialised; the rebuilt map is bitwise the same.
+    #[serde(skip)]
+    step_map: Option<StepMap>,
+}
+
+type S = SeaPlant;
+
+static VARIABLES: &[Variable<S>] = &[
+    // Inputs
+    real_var!(S, "motor_current", 0, AMPERE, u.motor_current)
+        .input(0.0)
+        .describe("Motor current i_m; the motor torque in joint coordinates is beta i_m"),
+    real_var!(S, "external_torque", 1, NEWTON_METRE, u.external_torque)
+        .input(0.0)
+        .describe("External torque tau_ext on the joint, positive accelerates q_j positively"),
+    // Outputs
+    real_out!(S, "spring_torque", 10, NEWTON_METRE, |m: &S| m.p.spring_torque(&m.s))
+        .output()
+        .describe("Spring torque tau_k = k (q_m - q_j), seed 002 S(1); the torque sensor reading"),
+    real_out!(S, "joint_angle", 11, RADIAN, |m: &S| m.s[sea::JOINT_ANGLE])
+        .output()
+        .display("deg")
+        .describe("Joint (load-side) angle q_j"),
+    real_out!(S, "joint_velocity", 12, RADIAN_PER_SECOND, |m: &S| m.s
+        [sea::JOINT_VELOCITY])
+    .output()
+    .display("deg/s")
+    .describe("Joint (load-side) angular velocity q_j'"),
+    real_out!(S, "motor_angle", 13, RADIAN, |m: &S| m.s[sea::MOTOR_ANGLE])
+        .output()
+        .display("deg")
+        .describe("Motor angle q_m in joint coordinates (rotor angle divided by the gear ratio N)"),
+    real_out!(S, "motor_velocity", 14, RADIAN_PER_SECOND, |m: &S| m.s
+        [sea::MOTOR_VELOCITY])
+    .output()
+    .display("deg/s")
+    .describe("Motor angular velocity q_m' in joint coordinates"),
+    // Parameters
+    real_var!(S, "motor_inertia", 100, KILOGRAM_SQUARE_METRE, p.motor_inertia)
+        .parameter(0.2223)
+        .range(Some(0.0), None)
+        .describe("Motor and drivetrain inertia I_m reflected to the joint (times N^2); must be positive"),
+    real_var!(S, "motor_damping", 101, NEWTON_METRE_SECOND_PER_RADIAN, p.motor_damping)
+        .parameter(1.383)
+        .range(Some(0.0), None)
+        .describe("Viscous motor and drivetrain friction b_m reflected to the joint (times N^2)"),
+    real_var!(S, "spring_stiffness", 102, NEWTON_METRE_PER_RADIAN, p.spring_stiffness)
+        .parameter(219.0)
+        .range(Some(0.0), None)
+        .describe("Series spring stiffness k in joint coordinates; must be positive"),
+    real_var!(S, "joint_inertia", 103, KILOGRAM_SQUARE_METRE, p.joint_inertia)
+        .parameter(0.0140)
+        .range(Some(0.0), None)
+        .describe("Joint (load-side) inertia I_j; must be positive"),
+    real_var!(S, "joint_damping", 104, NEWTON_METRE_SECOND_PER_RADIAN, p.joint_damping)
+        .parameter(0.0959)
+        .range(Some(0.0), None)
+        .describe("Viscous joint friction b_j"),
+    real_var!(S, "current_gain", 105, NEWTON_METRE_PER_AMPERE, p.current_gain)
+        .parameter(5.134)
+        .range(Some(0.0), None)
+        .describe("Current-to-joint-torque gain beta = eta N k_tau, seed 002 S(8); must be positive"),
+    real_var!(S, "motor_angle_start", 106, RADIAN, p.motor_angle_start)
+        .parameter(0.0)
+        .display("deg")
+        .describe("Initial motor angle q_m(0); the motor starts at rest"),
+    real_var!(S, "joint_angle_start", 107, RADIAN, p.joint_angle_start)
+        .parameter(0.0)
+        .display("deg")
+        .describe("Initial joint angle q_j(0); the joint starts at rest, the spring at k (q_m(0) - q_j(0))"),
+];
+
+impl FmuModel for SeaPlant {
+    const NAME: &'static str = "SeaPlant";
+    const DESCRIPTION: &'static str =
+        "Series elastic actuator in joint coordinates: motor, spring and joint inertia (UT-SEA, seed 002)";
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
+        start_time: 0.0,
+        stop_time: 1.0,
+        tolerance: 1e-7,
+        step_size: 1e-4,
+    };
+
+    fn variables() -> &'static [Variable<Self>] {
+        VARIABLES
+    }
+
+    fn documentation() -> Documentation {
+        Documentation {
+            body_html: include_str!("sea_plant.html"),
+            references: &[
+                "Y. Zhao, N. Paine, L. Sentis, \"Feedback parameter selection for impedance control of series \
+                 elastic actuators\", IEEE-RAS Humanoids 2014 (seed 002).",
+                "N. Paine, S. Oh, L. Sentis, \"Design and control considerations for high-performance series \
+                 elastic actuators\", IEEE/ASME Transactions on Mechatronics 19(3), 2014 (UT-SEA).",
+                "C. F. Van Loan, \"Computing integrals involving the matrix exponential\", IEEE Transactions on \
+                 Automatic Control 23(3), 1978.",
+                "A. H. Al-Mohy, N. J. Higham, \"A new scaling and squaring algorithm for the matrix exponential\", \
+                 SIAM Journal on Matrix Analysis and Applications 31(3), 2009.",
+            ],
+        }
+    }
+
+    fn validate(&self) -> Result<(), ModelError> {
+        self.p
+            .validate()
+            .map_err(|(name, value, why)| ModelError::parameter(name, value, why))
+    }
+
+    fn initialize(&mut self) -> Result<(), ModelError> {
+        self.s = self.p.initial_state();
+        self.step_map = None;
+        Ok(())
+    }
+
+    fn do_step(&mut self, _time: f64, step: f64) -> Result<(), ModelError> {
+        if !self
+            .step_map
+            .as_ref()
+            .is_some_and(|m| m.is_for(&self.p, step))
+        {
+            self.step_map = Some(self.p.step_map(step));
+        }
+        let map = self.step_map.as_ref().expect("built above");
+        let next = map.advance(&self.s, &self.u);
+        if !next.iter().all(|x| x.is_finite()) {
+            return Err(ModelError::new(format!(
+                "state not finite after a step of {step} s (inputs i_m = {} A, tau_ext = {} N.m)",
+                self.u.motor_current, self.u.external_torque
+            )));
+        }
+        self.s = next;
+        Ok(())
+    }
+}

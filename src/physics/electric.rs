@@ -1,0 +1,129 @@
+//! DC motor driving an inertial load through a harmonic drive (HyQ HAA).
+//!
+//! Seed 000 (Boaventura et al., "On the role of load motion compensation in
+//! high-performance force control") eqs. H(6), H(17), and
+//! ../shared/SPEC.md "ElectricActuator". Symbols follow the paper:
+//!
+//! * motor, H(17):        J_m w_m' + B_m w_m + T_l / N = K_i I
+//! * load, H(17):         J_l w_l' + B_l w_l - T_l = T_ext
+//! * current, H(17):      I = (V - K_w w_m) / R,  V clamped to [-V_max, V_max]
+//! * torque, H(17):       T_l = K_te (theta_m / N - theta_l)
+//!   integrated as H(6):  T_l' = K_te (w_m / N - w_l)
+//!
+//! The electrical (inductive) dynamics are neglected, as in the paper.
+
+use serde::{Deserialize, Serialize};
+
+/// Parameters, SI units; names as in SPEC.md.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Parameters {
+    pub gear_ratio: f64,
+    pub transmission_stiffness: f64,
+    pub motor_inertia: f64,
+    pub motor_damping: f64,
+    pub torque_constant: f64,
+    pub back_emf_constant: f64,
+    pub resistance: f64,
+    pub voltage_limit: f64,
+    pub load_inertia: f64,
+    pub load_damping: f64,
+}
+
+/// Inputs held over a communication step.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    /// Motor voltage V, clamped to [-voltage_limit, voltage_limit].
+    pub voltage: f64,
+    /// External torque on the load, positive in the positive direction.
+    pub external_torque: f64,
+}
+
+/// State vector: transmission torque, motor velocity, load angle and velocity.
+///
+/// The torque T_l stands in for the motor angle theta_m (theta_m = N
+/// (theta_l + T_l / K_te)). Why: T_l is the small difference of two angles
+/// that grow without bound while the motor runs, so integrating both angles
+/// would let the integrator's relative error on theta_m, rtol |theta_m|,
+/// show up in the torque, the quantity a torque controller regulates.
+pub type State = [f64; 4];
+pub const TORQUE: usize = 0;
+pub const MOTOR_VELOCITY: usize = 1;
+pub const ANGLE: usize = 2;
+pub const VELOCITY: usize = 3;
+
+impl Parameters {
+    /// Both inertias at rest, transmission relaxed, load angle zero.
+    pub fn initial_state(&self) -> State {
+        [0.0; 4]
+    }
+
+    /// Voltage reaching the motor: the command clamped to the supply.
+    pub fn clamped_voltage(&self, u: &Inputs) -> f64 {
+        u.voltage.clamp(-self.voltage_limit, self.voltage_limit)
+    }
+
+    /// Motor current I = (V - K_w w_m) / R, H(17).
+    pub fn current(&self, u: &Inputs, s: &State) -> f64 {
+        (self.clamped_voltage(u) - self.back_emf_constant * s[MOTOR_VELOCITY]) / self.resistance
+    }
+
+    /// Motor angle theta_m = N (theta_l + T_l / K_te), from H(17)'s torque equation.
+    pub fn motor_angle(&self, s: &State) -> f64 {
+        self.gear_ratio * (s[ANGLE] + s[TORQUE] / self.transmission_stiffness)
+    }
+
+    /// Torque at the load with the load blocked and the motor stalled
+    /// (w_m = 0) at full voltage: N K_i V_max / R.
+    pub fn stall_torque(&self) -> f64 {
+        self.gear_ratio * self.torque_constant * self.voltage_limit / self.resistance
+    }
+
+    /// Undamped natural frequency of the two-inertia transmission mode
+    /// [rad/s]: sqrt(K_te (J_m N^2 + J_l) / (J_m N^2 J_l)).
+    pub fn resonance_frequency(&self) -> f64 {
+        let reflected = self.motor_inertia * self.gear_ratio.powi(2);
+        (self.transmission_stiffness * (reflected + self.load_inertia)
+            / (reflected * self.load_inertia))
+            .sqrt()
+    }
+
+    /// Right-hand side of the state equations.
+    pub fn derivatives(&self, u: &Inputs, s: &State) -> State {
+        let [t_l, w_m, _, w_l] = *s;
+        let n = self.gear_ratio;
+        let i = self.current(u, s);
+        let dt_l = self.transmission_stiffness * (w_m / n - w_l);
+        let dw_m =
+            (self.torque_constant * i - self.motor_damping * w_m - t_l / n) / self.motor_inertia;
+        let dw_l = (t_l - self.load_damping * w_l + u.external_torque) / self.load_inertia;
+        [dt_l, dw_m, w_l, dw_l]
+    }
+
+    /// Physical range of every parameter, checked before initialisation.
+    pub fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
+        let positive = [
+            ("gear_ratio", self.gear_ratio),
+            ("transmission_stiffness", self.transmission_stiffness),
+            ("motor_inertia", self.motor_inertia),
+            ("torque_constant", self.torque_constant),
+            ("resistance", self.resistance),
+            ("voltage_limit", self.voltage_limit),
+            ("load_inertia", self.load_inertia),
+        ];
+        for (name, v) in positive {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err((name, v, "must be positive"));
+            }
+        }
+        for (name, v) in [
+            ("motor_damping", self.motor_damping),
+            ("back_emf_constant", self.back_emf_constant),
+            ("load_damping", self.load_damping),
+        ] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err((name, v, "must not be negative"));
+            }
+        }
+        Ok(())
+    }
+}

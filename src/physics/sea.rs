@@ -1,0 +1,168 @@
+//! Series elastic actuator plant in joint coordinates (UT-SEA).
+//!
+//! Seed 002 (Zhao, Paine, Sentis, "Feedback parameter selection for
+//! impedance control of series elastic actuators") eqs. S(1)-(8), and
+//! ../shared/SPEC.md "SeaPlant". Symbols follow the paper; the motor
+//! inertia and damping are reflected through the gear (times N^2):
+//!
+//! * spring, S(1):           tau_k = k (q_m - q_j)
+//! * joint, S(2) + tau_ext:  I_j q_j'' + b_j q_j' = tau_k + tau_ext
+//! * motor, S(5), S(8):      I_m q_m'' + b_m q_m' + tau_k = beta i_m,  beta = eta N k_tau
+//!
+//! The plant is linear and time invariant, x' = A x + B u, so with the
+//! inputs held over a step its exact solution is x(t + h) = Phi x(t) + Gamma u
+//! with Phi = e^(A h), Gamma = int_0^h e^(A s) ds B (zero-order hold).
+
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+
+/// Parameters, SI units; names as in SPEC.md.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Parameters {
+    pub motor_inertia: f64,
+    pub motor_damping: f64,
+    pub spring_stiffness: f64,
+    pub joint_inertia: f64,
+    pub joint_damping: f64,
+    pub current_gain: f64,
+    pub motor_angle_start: f64,
+    pub joint_angle_start: f64,
+}
+
+/// Inputs held over a communication step.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    /// Motor current i_m [A].
+    pub motor_current: f64,
+    /// External torque on the joint tau_ext [N.m], positive accelerates q_j.
+    pub external_torque: f64,
+}
+
+/// State vector: motor angle and velocity, joint angle and velocity.
+pub type State = [f64; 4];
+pub const MOTOR_ANGLE: usize = 0;
+pub const MOTOR_VELOCITY: usize = 1;
+pub const JOINT_ANGLE: usize = 2;
+pub const JOINT_VELOCITY: usize = 3;
+
+impl Parameters {
+    pub fn initial_state(&self) -> State {
+        [self.motor_angle_start, 0.0, self.joint_angle_start, 0.0]
+    }
+
+    /// Spring torque tau_k = k (q_m - q_j), S(1).
+    pub fn spring_torque(&self, s: &State) -> f64 {
+        self.spring_stiffness * (s[MOTOR_ANGLE] - s[JOINT_ANGLE])
+    }
+
+    /// Right-hand side of the equations of motion.
+    pub fn derivatives(&self, u: &Inputs, s: &State) -> State {
+        let [_, w_m, _, w_j] = *s;
+        let tau_k = self.spring_torque(s);
+        let motor_torque = self.current_gain * u.motor_current;
+        let dw_m = (motor_torque - self.motor_damping * w_m - tau_k) / self.motor_inertia;
+        let dw_j = (tau_k + u.external_torque - self.joint_damping * w_j) / self.joint_inertia;
+        [w_m, dw_m, w_j, dw_j]
+    }
+
+    /// A and B of x' = A x + B u, read off `derivatives` column by column so
+    /// the equations are written once. Exact: `derivatives` is linear and
+    /// each entry is a single product or quotient of the parameters.
+    pub fn state_space(&self) -> (SMatrix<f64, 4, 4>, SMatrix<f64, 4, 2>) {
+        let zero = Inputs::default();
+        let mut a = SMatrix::<f64, 4, 4>::zeros();
+        for j in 0..4 {
+            let mut e = [0.0; 4];
+            e[j] = 1.0;
+            a.set_column(j, &SVector::from(self.derivatives(&zero, &e)));
+        }
+        let mut b = SMatrix::<f64, 4, 2>::zeros();
+        let units = [
+            Inputs {
+                motor_current: 1.0,
+                ..zero
+            },
+            Inputs {
+                external_torque: 1.0,
+                ..zero
+            },
+        ];
+        for (j, u) in units.iter().enumerate() {
+            b.set_column(j, &SVector::from(self.derivatives(u, &[0.0; 4])));
+        }
+        (a, b)
+    }
+
+    /// The exact zero-order-hold map over a step of `h` seconds.
+    pub fn step_map(&self, h: f64) -> StepMap {
+        // Van Loan: exp([A B; 0 0] h) = [Phi Gamma; 0 I]. nalgebra's exp is
+        // the scaled Pade approximant of Al-Mohy and Higham (2009), accurate
+        // to a few ulps of |Phi| for this well-conditioned, non-growing plant.
+        let (a, b) = self.state_space();
+        let mut m = SMatrix::<f64, 6, 6>::zeros();
+        m.fixed_view_mut::<4, 4>(0, 0).copy_from(&(a * h));
+        m.fixed_view_mut::<4, 2>(0, 4).copy_from(&(b * h));
+        let e = m.exp();
+        StepMap {
+            parameters: *self,
+            h,
+            phi: e.fixed_view::<4, 4>(0, 0).into_owned(),
+            gamma: e.fixed_view::<4, 2>(0, 4).into_owned(),
+        }
+    }
+
+    /// Physical range of every parameter, checked before initialisation.
+    pub fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
+        for (name, v) in [
+            ("motor_inertia", self.motor_inertia),
+            ("spring_stiffness", self.spring_stiffness),
+            ("joint_inertia", self.joint_inertia),
+            ("current_gain", self.current_gain),
+        ] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err((name, v, "must be positive"));
+            }
+        }
+        for (name, v) in [
+            ("motor_damping", self.motor_damping),
+            ("joint_damping", self.joint_damping),
+        ] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err((name, v, "must not be negative"));
+            }
+        }
+        for (name, v) in [
+            ("motor_angle_start", self.motor_angle_start),
+            ("joint_angle_start", self.joint_angle_start),
+        ] {
+            if !v.is_finite() {
+                return Err((name, v, "must be finite"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// x(t + h) = Phi x(t) + Gamma u for one parameter set and step size.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepMap {
+    parameters: Parameters,
+    h: f64,
+    phi: SMatrix<f64, 4, 4>,
+    gamma: SMatrix<f64, 4, 2>,
+}
+
+impl StepMap {
+    /// Built for exactly these parameters and this step (bitwise: a map
+    /// reused for a slightly different step would make a restored FMU
+    /// state, which rebuilds its map, continue differently).
+    pub fn is_for(&self, p: &Parameters, h: f64) -> bool {
+        self.h.to_bits() == h.to_bits() && self.parameters == *p
+    }
+
+    pub fn advance(&self, s: &State, u: &Inputs) -> State {
+        let x = SVector::from(*s);
+        let u = SVector::from([u.motor_current, u.external_torque]);
+        (self.phi * x + self.gamma * u).into()
+    }
+}
