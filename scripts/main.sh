@@ -6,4 +6,5 @@ cd "$(dirname "$0")/.."
 scripts/build.sh
 mkdir -p report
 .venv/bin/python scripts/experiments/e1_stiffness.py dist/HydraulicActuator.fmu report
+.venv/bin/python scripts/experiments/sea_cosim_figures.py dist report
 echo "main: FMUs in dist/, results in report/"

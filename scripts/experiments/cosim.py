@@ -1,0 +1,124 @@
+"""A small fixed-step co-simulation master on fmpy's FMU2Slave, used by the
+experiments and the tests: FMUs by path, parameters by name, connections
+output -> input, Jacobi order (every FMU reads the others' outputs at the
+start of a step, then all step)."""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+
+class Slave:
+    """One instantiated, initialised FMU."""
+
+    def __init__(self, path: str, name: str, params: dict | None = None, start_time: float = 0.0):
+        self.md = read_model_description(path)
+        self.dir = extract(path, unzipdir=tempfile.mkdtemp(prefix=f"{name}-"))
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self.fmu.instantiate()
+        self.fmu.setupExperiment(startTime=start_time)
+        self.fmu.enterInitializationMode()
+        for k, v in (params or {}).items():
+            self.set(k, v)
+        self.fmu.exitInitializationMode()
+
+    def _var(self, name):
+        if name not in self.vars:
+            raise KeyError(f"{self.md.modelName} has no variable {name!r}")
+        return self.vars[name]
+
+    def set(self, name: str, value) -> None:
+        v = self._var(name)
+        if v.type == "Real":
+            self.fmu.setReal([v.valueReference], [float(value)])
+        elif v.type in ("Integer", "Enumeration"):
+            self.fmu.setInteger([v.valueReference], [int(value)])
+        elif v.type == "Boolean":
+            self.fmu.setBoolean([v.valueReference], [bool(value)])
+        else:
+            raise TypeError(f"{name}: {v.type} not supported")
+
+    def get(self, name: str) -> float:
+        v = self._var(name)
+        if v.type == "Real":
+            return self.fmu.getReal([v.valueReference])[0]
+        if v.type in ("Integer", "Enumeration"):
+            return self.fmu.getInteger([v.valueReference])[0]
+        return float(self.fmu.getBoolean([v.valueReference])[0])
+
+    def free(self) -> None:
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+@dataclass
+class Loop:
+    """FMUs and the connections between them: (src, output, dst, input)."""
+
+    slaves: dict[str, Slave]
+    connections: list[tuple[str, str, str, str]]
+    drive: list = field(default_factory=list)  # callables t -> [(slave, input, value)]
+
+    def run(self, t_end: float, h: float, record: list[tuple[str, str]]) -> dict[str, np.ndarray]:
+        n = int(round(t_end / h))
+        out = {f"{s}.{v}": np.empty(n + 1) for s, v in record}
+        out["time"] = np.arange(n + 1) * h
+        for k in range(n + 1):
+            t = k * h
+            for f in self.drive:
+                for s, var, value in f(t):
+                    self.slaves[s].set(var, value)
+            values = [self.slaves[src].get(o) for src, o, _, _ in self.connections]
+            for (_, _, dst, i), value in zip(self.connections, values):
+                self.slaves[dst].set(i, value)
+            for s, v in record:
+                out[f"{s}.{v}"][k] = self.slaves[s].get(v)
+            if k < n:
+                for slave in self.slaves.values():
+                    slave.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+        return out
+
+    def free(self) -> None:
+        for s in self.slaves.values():
+            s.free()
+
+
+SEA_CONNECTIONS = [
+    ("ctrl", "motor_current", "plant", "motor_current"),
+    ("plant", "joint_angle", "ctrl", "joint_angle_measured"),
+    ("plant", "spring_torque", "ctrl", "spring_torque_measured"),
+]
+
+
+def sea_loop(dist: str, ctrl_params: dict | None = None, plant_params: dict | None = None) -> Loop:
+    """SeaImpedanceController + SeaPlant wired as in seed 002 Fig. 3."""
+    return Loop(
+        slaves={
+            "ctrl": Slave(f"{dist}/SeaImpedanceController.fmu", "ctrl", ctrl_params),
+            "plant": Slave(f"{dist}/SeaPlant.fmu", "plant", plant_params),
+        },
+        connections=SEA_CONNECTIONS,
+    )
+
+
+def step_input(slave: str, var: str, amplitude: float, t_step: float):
+    return lambda t: [(slave, var, amplitude if t >= t_step - 1e-12 else 0.0)]
+
+
+def step_metrics(t: np.ndarray, y: np.ndarray, t_step: float, final: float) -> dict:
+    """Rise time 10-90 %, overshoot and 2 % settling time of a step applied at t_step."""
+    m = t >= t_step
+    tt, yy = t[m] - t_step, y[m] / final
+    rise = tt[np.argmax(yy >= 0.9)] - tt[np.argmax(yy >= 0.1)]
+    outside = np.nonzero(np.abs(yy - 1.0) > 0.02)[0]
+    settle = tt[outside[-1] + 1] if len(outside) and outside[-1] + 1 < len(tt) else (0.0 if not len(outside) else np.inf)
+    return {"rise_time": float(rise), "overshoot": float(max(yy.max() - 1.0, 0.0)), "settling_time": float(settle)}
