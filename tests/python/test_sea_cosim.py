@@ -165,3 +165,21 @@ def test_e8_ball_drop_recovers_within_about_0_3_s():
           f"largest deviation 0.3 s after impact {after.max():.3f} deg")
     assert peak > 0.1
     assert after.max() < 0.1 * peak
+
+
+@pytest.mark.parametrize("f_n", [12.0, 14.0, 20.0, 30.0])
+def test_fmu_gains_make_the_characteristic_polynomial_critically_damped(f_n):
+    """Expand S(14)'s delay- and filter-free denominator with numpy from the
+    block diagram: D_F + beta k D_L C + beta k (1/beta + C)(B_q s + K_q),
+    D_L = I_j s^2 + b_j s, D_F = (I_m s^2 + b_m s)(D_L + k) + k D_L, C = K_t + B_t s."""
+    _, gains, _ = step({"natural_frequency": f_n}, t_end=1e-4)
+    K_q, B_q, K_t, B_t = gains
+    P = np.polynomial.Polynomial
+    I_m, b_m, k, I_j, b_j, beta = (SEA[n] for n in ("I_m", "b_m", "k", "I_j", "b_j", "beta"))
+    D_L = P([0, b_j, I_j])
+    D_F = P([0, b_m, I_m]) * (D_L + k) + k * D_L
+    C = P([K_t, B_t])
+    char = D_F + beta * k * D_L * C + beta * k * (1 / beta + C) * P([K_q, B_q])
+    w = 2 * np.pi * f_n
+    want = I_m * I_j * P([w, 1]) ** 4
+    assert np.allclose(char.coef, want.coef, rtol=1e-9, atol=0), (char.coef, want.coef)
