@@ -8,9 +8,36 @@ use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
 use actuator_fmus::fmi2::abi::{self, ERROR, OK};
+use actuator_fmus::fmi2::{Causality, FmuModel, Kind, Variability};
 use actuator_fmus::fmi_sys::fmi2::*;
 use actuator_fmus::model_description::guid;
-use actuator_fmus::models::HydraulicActuator as H;
+use actuator_fmus::models::{
+    ElectricActuator, HydraulicActuator, SeaImpedanceController, SeaPlant,
+};
+
+/// Run a generic check for every FMU of the project.
+macro_rules! each_fmu {
+    ($check:ident) => {
+        $check::<HydraulicActuator>();
+        $check::<ElectricActuator>();
+        $check::<SeaPlant>();
+        $check::<SeaImpedanceController>();
+    };
+}
+
+fn first_real<M: FmuModel>(causality: Causality, fixed: bool) -> (u32, f64) {
+    M::variables()
+        .iter()
+        .find_map(|v| match v.kind {
+            Kind::Real { start, .. }
+                if v.causality == causality && (!fixed || v.variability == Variability::Fixed) =>
+            {
+                Some((v.value_reference, start.unwrap_or(0.0)))
+            }
+            _ => None,
+        })
+        .expect("declared")
+}
 
 static MESSAGES: Mutex<Vec<(String, u32, String)>> = Mutex::new(Vec::new());
 
@@ -66,7 +93,7 @@ fn last_message(instance: &str) -> String {
         .unwrap_or_default()
 }
 
-fn instantiate_with(
+fn instantiate_with<M: FmuModel>(
     name: &str,
     kind: fmi2Type,
     g: &str,
@@ -77,7 +104,7 @@ fn instantiate_with(
     let g = CString::new(g).unwrap();
     let res = resources.map(|r| CString::new(r).unwrap());
     unsafe {
-        abi::instantiate::<H>(
+        abi::instantiate::<M>(
             name.as_ptr(),
             kind,
             g.as_ptr(),
@@ -89,12 +116,12 @@ fn instantiate_with(
     }
 }
 
-fn instantiate(name: &str) -> fmi2Component {
+fn instantiate<M: FmuModel>(name: &str) -> fmi2Component {
     let cb = Box::leak(Box::new(callbacks()));
-    let c = instantiate_with(
+    let c = instantiate_with::<M>(
         name,
         fmi2Type_fmi2CoSimulation,
-        &guid::<H>(),
+        &guid::<M>(),
         Some("file:///tmp/"),
         Some(cb),
     );
@@ -102,11 +129,10 @@ fn instantiate(name: &str) -> fmi2Component {
     c
 }
 
-#[test]
-fn instantiate_refuses_bad_arguments_with_a_message() {
+fn instantiate_refuses_bad_arguments_with_a_message<M: FmuModel>() {
     let cb = callbacks();
-    let g = guid::<H>();
-    assert!(instantiate_with(
+    let g = guid::<M>();
+    assert!(instantiate_with::<M>(
         "nocb",
         fmi2Type_fmi2CoSimulation,
         &g,
@@ -115,7 +141,7 @@ fn instantiate_refuses_bad_arguments_with_a_message() {
     )
     .is_null());
     let no_logger = fmi2CallbackFunctions { logger: None, ..cb };
-    assert!(instantiate_with(
+    assert!(instantiate_with::<M>(
         "nolog",
         fmi2Type_fmi2CoSimulation,
         &g,
@@ -124,7 +150,7 @@ fn instantiate_refuses_bad_arguments_with_a_message() {
     )
     .is_null());
 
-    assert!(instantiate_with(
+    assert!(instantiate_with::<M>(
         "me",
         fmi2Type_fmi2ModelExchange,
         &g,
@@ -133,7 +159,7 @@ fn instantiate_refuses_bad_arguments_with_a_message() {
     )
     .is_null());
     assert!(last_message("me").contains("ModelExchange"));
-    assert!(instantiate_with(
+    assert!(instantiate_with::<M>(
         "guid",
         fmi2Type_fmi2CoSimulation,
         "{bad}",
@@ -142,9 +168,11 @@ fn instantiate_refuses_bad_arguments_with_a_message() {
     )
     .is_null());
     assert!(last_message("guid").contains("GUID {bad}"));
-    assert!(instantiate_with("nores", fmi2Type_fmi2CoSimulation, &g, None, Some(&cb)).is_null());
+    assert!(
+        instantiate_with::<M>("nores", fmi2Type_fmi2CoSimulation, &g, None, Some(&cb)).is_null()
+    );
     assert!(last_message("nores").contains("fmuResourceLocation"));
-    assert!(instantiate_with(
+    assert!(instantiate_with::<M>(
         "relres",
         fmi2Type_fmi2CoSimulation,
         &g,
@@ -155,61 +183,59 @@ fn instantiate_refuses_bad_arguments_with_a_message() {
     assert!(last_message("relres").contains("not a URI"));
 }
 
-#[test]
-fn null_and_foreign_components_are_refused_without_crashing() {
+fn null_and_foreign_components_are_refused_without_crashing<M: FmuModel>() {
     let mut junk = [0u64; 64];
     let foreign = junk.as_mut_ptr() as fmi2Component;
     for c in [null_mut(), foreign] {
         unsafe {
-            assert_eq!(abi::enter_initialization_mode::<H>(c), ERROR);
-            assert_eq!(abi::do_step::<H>(c, 0.0, 1e-3), ERROR);
-            assert_eq!(abi::get_real::<H>(c, null(), 0, null_mut()), ERROR);
-            assert_eq!(abi::reset::<H>(c), ERROR);
-            abi::free_instance::<H>(c);
+            assert_eq!(abi::enter_initialization_mode::<M>(c), ERROR);
+            assert_eq!(abi::do_step::<M>(c, 0.0, 1e-3), ERROR);
+            assert_eq!(abi::get_real::<M>(c, null(), 0, null_mut()), ERROR);
+            assert_eq!(abi::reset::<M>(c), ERROR);
+            abi::free_instance::<M>(c);
         }
     }
 }
 
-#[test]
-fn null_arrays_and_buffers_are_errors_and_empty_calls_succeed() {
-    let c = instantiate("arrays");
+fn null_arrays_and_buffers_are_errors_and_empty_calls_succeed<M: FmuModel>() {
+    let c = instantiate::<M>("arrays");
     unsafe {
-        assert_eq!(abi::enter_initialization_mode::<H>(c), OK);
-        assert_eq!(abi::exit_initialization_mode::<H>(c), OK);
-        assert_eq!(abi::get_real::<H>(c, null(), 0, null_mut()), OK);
-        assert_eq!(abi::get_real::<H>(c, null(), 2, null_mut()), ERROR);
+        assert_eq!(abi::enter_initialization_mode::<M>(c), OK);
+        assert_eq!(abi::exit_initialization_mode::<M>(c), OK);
+        assert_eq!(abi::get_real::<M>(c, null(), 0, null_mut()), OK);
+        assert_eq!(abi::get_real::<M>(c, null(), 2, null_mut()), ERROR);
         assert!(last_message("arrays").contains("vr is NULL but 2 elements"));
-        let vr = [10u32];
-        assert_eq!(abi::get_real::<H>(c, vr.as_ptr(), 1, null_mut()), ERROR);
-        assert_eq!(abi::set_real::<H>(c, vr.as_ptr(), 1, null()), ERROR);
+        let vr = [first_real::<M>(Causality::Output, false).0];
+        assert_eq!(abi::get_real::<M>(c, vr.as_ptr(), 1, null_mut()), ERROR);
+        assert_eq!(abi::set_real::<M>(c, vr.as_ptr(), 1, null()), ERROR);
         // Wrong base type for a value reference.
         let mut i = [0i32];
         assert_eq!(
-            abi::get_integer::<H>(c, vr.as_ptr(), 1, i.as_mut_ptr()),
+            abi::get_integer::<M>(c, vr.as_ptr(), 1, i.as_mut_ptr()),
             ERROR
         );
         assert!(last_message("arrays").contains("not a Integer variable"));
-        assert_eq!(abi::get_fmu_state::<H>(c, null_mut()), ERROR);
+        assert_eq!(abi::get_fmu_state::<M>(c, null_mut()), ERROR);
         let mut size = 0usize;
         let mut state: fmi2FMUstate = null_mut();
-        assert_eq!(abi::get_fmu_state::<H>(c, &mut state), OK);
-        assert_eq!(abi::serialized_fmu_state_size::<H>(c, state, &mut size), OK);
+        assert_eq!(abi::get_fmu_state::<M>(c, &mut state), OK);
+        assert_eq!(abi::serialized_fmu_state_size::<M>(c, state, &mut size), OK);
         let mut small = vec![0 as fmi2Byte; size - 1];
         assert_eq!(
-            abi::serialize_fmu_state::<H>(c, state, small.as_mut_ptr(), small.len()),
+            abi::serialize_fmu_state::<M>(c, state, small.as_mut_ptr(), small.len()),
             ERROR
         );
         assert!(last_message("arrays").contains("too small"));
         // A state pointer this instance never handed out.
         let mut bogus = [0u8; 16];
         assert_eq!(
-            abi::set_fmu_state::<H>(c, bogus.as_mut_ptr() as fmi2FMUstate),
+            abi::set_fmu_state::<M>(c, bogus.as_mut_ptr() as fmi2FMUstate),
             ERROR
         );
-        assert_eq!(abi::free_fmu_state::<H>(c, &mut state), OK);
+        assert_eq!(abi::free_fmu_state::<M>(c, &mut state), OK);
         assert!(state.is_null());
-        assert_eq!(abi::free_fmu_state::<H>(c, null_mut()), OK);
-        abi::free_instance::<H>(c);
+        assert_eq!(abi::free_fmu_state::<M>(c, null_mut()), OK);
+        abi::free_instance::<M>(c);
     }
 }
 
@@ -222,121 +248,137 @@ enum S {
     Error,
 }
 
-/// Put a fresh instance into state `s`.
-fn in_state(name: &str, s: S) -> fmi2Component {
-    let c = instantiate(name);
+/// Put a fresh instance into state `s`; None if the model cannot get there
+/// (only a failing model step reaches Error, and not every model can fail).
+fn in_state<M: FmuModel>(name: &str, s: S) -> Option<fmi2Component> {
+    let c = instantiate::<M>(name);
     unsafe {
         if s == S::Instantiated {
-            return c;
+            return Some(c);
         }
-        assert_eq!(abi::enter_initialization_mode::<H>(c), OK);
+        assert_eq!(abi::enter_initialization_mode::<M>(c), OK);
         if s == S::Init {
-            return c;
+            return Some(c);
         }
-        assert_eq!(abi::exit_initialization_mode::<H>(c), OK);
+        assert_eq!(abi::exit_initialization_mode::<M>(c), OK);
         match s {
-            S::Terminated => assert_eq!(abi::terminate::<H>(c), OK),
-            // A step so long the integrator gives up: a model failure.
-            S::Error => assert_eq!(abi::do_step::<H>(c, 0.0, 1e7), ERROR),
+            S::Terminated => assert_eq!(abi::terminate::<M>(c), OK),
+            // A step so long an error-controlled integrator gives up.
+            S::Error if abi::do_step::<M>(c, 0.0, 1e7) != ERROR => {
+                abi::free_instance::<M>(c);
+                return None;
+            }
             _ => {}
         }
     }
-    c
+    Some(c)
 }
 
-#[test]
-fn state_table_of_fmi2_cosimulation_is_enforced() {
+type Call = Box<dyn Fn(fmi2Component) -> fmi2Status>;
+
+/// The calls of the table with the states FMI 2.0 allows them in.
+fn calls<M: FmuModel>() -> Vec<(&'static str, Call, &'static [S])> {
     use S::*;
-    type Call = unsafe fn(fmi2Component) -> fmi2Status;
-    let input = [0u32]; // valve_command
-    let output = [10u32]; // force
-    let calls: Vec<(&str, Call, &[S])> = vec![
-        (
-            "fmi2SetupExperiment",
-            |c| unsafe { abi::setup_experiment::<H>(c, 0, 0.0, 0.0, 0, 0.0) },
-            &[Instantiated],
-        ),
-        (
-            "fmi2EnterInitializationMode",
-            |c| unsafe { abi::enter_initialization_mode::<H>(c) },
-            &[Instantiated],
-        ),
-        (
-            "fmi2ExitInitializationMode",
-            |c| unsafe { abi::exit_initialization_mode::<H>(c) },
-            &[Init],
-        ),
-        (
-            "fmi2Terminate",
-            |c| unsafe { abi::terminate::<H>(c) },
-            &[StepComplete],
-        ),
-        (
-            "fmi2Reset",
-            |c| unsafe { abi::reset::<H>(c) },
-            &[Instantiated, Init, StepComplete, Terminated, Error],
-        ),
-        (
-            "fmi2SetDebugLogging",
-            |c| unsafe { abi::set_debug_logging::<H>(c, 1, 0, null()) },
-            &[Instantiated, Init, StepComplete, Terminated, Error],
-        ),
-        (
-            "fmi2GetReal",
-            |c| unsafe {
-                let mut v = [0.0];
-                abi::get_real::<H>(c, [10u32].as_ptr(), 1, v.as_mut_ptr())
-            },
-            &[Init, StepComplete, Terminated, Error],
-        ),
-        (
-            "fmi2SetReal(input)",
-            |c| unsafe { abi::set_real::<H>(c, [0u32].as_ptr(), 1, [0.1].as_ptr()) },
-            &[Instantiated, Init, StepComplete],
-        ),
-        (
-            "fmi2SetReal(fixed parameter)",
-            |c| unsafe { abi::set_real::<H>(c, [112u32].as_ptr(), 1, [60.0].as_ptr()) },
-            &[Instantiated, Init],
-        ),
-        (
-            "fmi2DoStep",
-            |c| unsafe { abi::do_step::<H>(c, 0.0, 1e-4) },
-            &[StepComplete],
-        ),
-        (
-            "fmi2GetFMUstate",
-            |c| unsafe {
-                let mut s: fmi2FMUstate = null_mut();
-                abi::get_fmu_state::<H>(c, &mut s)
-            },
-            &[Instantiated, Init, StepComplete, Terminated, Error],
-        ),
-        (
-            "fmi2CancelStep",
-            |c| unsafe { abi::cancel_step::<H>(c) },
-            &[],
-        ),
-        (
-            "fmi2GetRealStatus",
-            |c| unsafe {
-                let mut t = 0.0;
-                abi::get_real_status::<H>(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
-            },
-            &[StepComplete, Terminated],
-        ),
-    ];
-    let _ = (input, output);
+    const LIVE: &[S] = &[Instantiated, Init, StepComplete, Terminated, Error];
+    let (input, u) = first_real::<M>(Causality::Input, false);
+    let (param, p) = first_real::<M>(Causality::Parameter, true);
+    let (output, _) = first_real::<M>(Causality::Output, false);
+    unsafe {
+        vec![
+            (
+                "fmi2SetupExperiment",
+                Box::new(|c| abi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0)),
+                &[Instantiated],
+            ),
+            (
+                "fmi2EnterInitializationMode",
+                Box::new(|c| abi::enter_initialization_mode::<M>(c)),
+                &[Instantiated],
+            ),
+            (
+                "fmi2ExitInitializationMode",
+                Box::new(|c| abi::exit_initialization_mode::<M>(c)),
+                &[Init],
+            ),
+            (
+                "fmi2Terminate",
+                Box::new(|c| abi::terminate::<M>(c)),
+                &[StepComplete],
+            ),
+            ("fmi2Reset", Box::new(|c| abi::reset::<M>(c)), LIVE),
+            (
+                "fmi2SetDebugLogging",
+                Box::new(|c| abi::set_debug_logging::<M>(c, 1, 0, null())),
+                LIVE,
+            ),
+            (
+                "fmi2GetReal",
+                Box::new(move |c| {
+                    let mut v = [0.0];
+                    abi::get_real::<M>(c, [output].as_ptr(), 1, v.as_mut_ptr())
+                }),
+                &[Init, StepComplete, Terminated, Error],
+            ),
+            (
+                "fmi2SetReal(input)",
+                Box::new(move |c| abi::set_real::<M>(c, [input].as_ptr(), 1, [u].as_ptr())),
+                &[Instantiated, Init, StepComplete],
+            ),
+            (
+                "fmi2SetReal(fixed parameter)",
+                Box::new(move |c| abi::set_real::<M>(c, [param].as_ptr(), 1, [p].as_ptr())),
+                &[Instantiated, Init],
+            ),
+            (
+                "fmi2DoStep",
+                Box::new(|c| abi::do_step::<M>(c, 0.0, 1e-4)),
+                &[StepComplete],
+            ),
+            (
+                "fmi2GetFMUstate",
+                Box::new(|c| {
+                    let mut s: fmi2FMUstate = null_mut();
+                    abi::get_fmu_state::<M>(c, &mut s)
+                }),
+                LIVE,
+            ),
+            (
+                "fmi2CancelStep",
+                Box::new(|c| abi::cancel_step::<M>(c)),
+                &[],
+            ),
+            (
+                "fmi2GetRealStatus",
+                Box::new(|c| {
+                    let mut t = 0.0;
+                    abi::get_real_status::<M>(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
+                }),
+                &[StepComplete, Terminated],
+            ),
+        ]
+    }
+}
+
+fn check_state_table<M: FmuModel>() {
+    use S::*;
     let mut checked = 0;
-    for (name, call, allowed) in &calls {
+    for (name, call, allowed) in calls::<M>() {
         for s in [Instantiated, Init, StepComplete, Terminated, Error] {
-            let inst = format!("table-{name}-{s:?}");
-            let c = in_state(&inst, s);
-            let status = unsafe { call(c) };
+            let inst = format!("table-{}-{name}-{s:?}", M::NAME);
+            let Some(c) = in_state::<M>(&inst, s) else {
+                continue;
+            };
+            let status = call(c);
             if allowed.contains(&s) {
-                assert_eq!(status, OK, "{name} in {s:?}: {}", last_message(&inst));
+                assert_eq!(
+                    status,
+                    OK,
+                    "{} {name} in {s:?}: {}",
+                    M::NAME,
+                    last_message(&inst)
+                );
             } else {
-                assert_eq!(status, ERROR, "{name} must be refused in {s:?}");
+                assert_eq!(status, ERROR, "{} {name} must be refused in {s:?}", M::NAME);
                 let msg = last_message(&inst);
                 assert!(
                     msg.contains("not allowed")
@@ -345,63 +387,68 @@ fn state_table_of_fmi2_cosimulation_is_enforced() {
                     "{name} in {s:?}: {msg:?}"
                 );
             }
-            unsafe { abi::free_instance::<H>(c) };
+            unsafe { abi::free_instance::<M>(c) };
             checked += 1;
         }
     }
-    assert_eq!(checked, calls.len() * 5);
+    assert!(checked >= 13 * 4, "{}: {checked} cases", M::NAME);
 }
 
 #[test]
-fn unsupported_functions_say_so() {
-    let c = in_state("unsupported", S::StepComplete);
+fn state_table_of_fmi2_cosimulation_is_enforced_for_every_fmu() {
+    each_fmu!(check_state_table);
+}
+
+fn unsupported_functions_say_so<M: FmuModel>() {
+    let c = in_state::<M>("unsupported", S::StepComplete).unwrap();
     unsafe {
-        let st = abi::unsupported::<H>(
+        let st = abi::unsupported::<M>(
             c,
             "fmi2GetDirectionalDerivative",
             "providesDirectionalDerivative=false",
         );
         assert_eq!(st, ERROR);
         assert!(last_message("unsupported").contains("not supported"));
-        abi::free_instance::<H>(c);
+        abi::free_instance::<M>(c);
     }
 }
 
+/// Only an error-controlled integrator can fail a step; HydraulicActuator has one.
 #[test]
 fn error_state_recovers_by_restoring_an_fmu_state() {
-    let c = in_state("recover", S::StepComplete);
+    type M = HydraulicActuator;
+    let c = in_state::<M>("recover", S::StepComplete).unwrap();
     unsafe {
         let mut saved: fmi2FMUstate = null_mut();
-        assert_eq!(abi::get_fmu_state::<H>(c, &mut saved), OK);
-        assert_eq!(abi::do_step::<H>(c, 0.0, 1e7), ERROR);
+        assert_eq!(abi::get_fmu_state::<M>(c, &mut saved), OK);
+        assert_eq!(abi::do_step::<M>(c, 0.0, 1e7), ERROR);
         assert!(last_message("recover").contains("internal steps"));
         assert_eq!(
-            abi::do_step::<H>(c, 0.0, 1e-3),
+            abi::do_step::<M>(c, 0.0, 1e-3),
             ERROR,
             "Error state refuses doStep"
         );
-        assert_eq!(abi::set_fmu_state::<H>(c, saved), OK);
-        assert_eq!(abi::do_step::<H>(c, 0.0, 1e-3), OK);
-        abi::free_instance::<H>(c);
+        assert_eq!(abi::set_fmu_state::<M>(c, saved), OK);
+        assert_eq!(abi::do_step::<M>(c, 0.0, 1e-3), OK);
+        abi::free_instance::<M>(c);
     }
 }
 
-#[test]
-fn damaged_or_foreign_serialised_states_are_refused() {
-    let c = in_state("serial", S::StepComplete);
+fn damaged_or_foreign_serialised_states_are_refused<M: FmuModel>() {
+    let c = in_state::<M>("serial", S::StepComplete).unwrap();
     unsafe {
         let mut state: fmi2FMUstate = null_mut();
-        assert_eq!(abi::get_fmu_state::<H>(c, &mut state), OK);
+        assert_eq!(abi::get_fmu_state::<M>(c, &mut state), OK);
         let mut size = 0usize;
-        assert_eq!(abi::serialized_fmu_state_size::<H>(c, state, &mut size), OK);
+        assert_eq!(abi::serialized_fmu_state_size::<M>(c, state, &mut size), OK);
         let mut bytes = vec![0 as fmi2Byte; size];
         assert_eq!(
-            abi::serialize_fmu_state::<H>(c, state, bytes.as_mut_ptr(), size),
+            abi::serialize_fmu_state::<M>(c, state, bytes.as_mut_ptr(), size),
             OK
         );
         let try_load = |data: &[fmi2Byte]| {
             let mut out: fmi2FMUstate = null_mut();
-            let st = abi::deserialize_fmu_state::<H>(c, data.as_ptr(), data.len(), &mut out);
+            let st = abi::deserialize_fmu_state::<M>(c, data.as_ptr(), data.len(), &mut out);
             (st, out)
         };
         let (st, good) = try_load(&bytes);
@@ -421,7 +468,7 @@ fn damaged_or_foreign_serialised_states_are_refused() {
         assert!(last_message("serial").contains("checksum"));
         // Same bytes, another model's GUID: patch the GUID inside the envelope.
         let mut foreign = bytes.clone();
-        let g = guid::<H>();
+        let g = guid::<M>();
         let at = foreign
             .windows(g.len())
             .position(|w| w.iter().map(|&b| b as u8).eq(g.bytes()))
@@ -434,9 +481,53 @@ fn damaged_or_foreign_serialised_states_are_refused() {
         assert_eq!(try_load(&foreign).0, ERROR);
         assert!(last_message("serial").contains("another model"));
         assert_eq!(
-            abi::deserialize_fmu_state::<H>(c, null(), 10, &mut state),
+            abi::deserialize_fmu_state::<M>(c, null(), 10, &mut state),
             ERROR
         );
-        abi::free_instance::<H>(c);
+        abi::free_instance::<M>(c);
+    }
+}
+
+#[test]
+fn instantiate_refuses_bad_arguments_with_a_message_for_every_fmu() {
+    each_fmu!(instantiate_refuses_bad_arguments_with_a_message);
+}
+
+#[test]
+fn null_and_foreign_components_are_refused_without_crashing_for_every_fmu() {
+    each_fmu!(null_and_foreign_components_are_refused_without_crashing);
+}
+
+#[test]
+fn null_arrays_and_buffers_are_errors_and_empty_calls_succeed_for_every_fmu() {
+    each_fmu!(null_arrays_and_buffers_are_errors_and_empty_calls_succeed);
+}
+
+#[test]
+fn unsupported_functions_say_so_for_every_fmu() {
+    each_fmu!(unsupported_functions_say_so);
+}
+
+#[test]
+fn damaged_or_foreign_serialised_states_are_refused_for_every_fmu() {
+    each_fmu!(damaged_or_foreign_serialised_states_are_refused);
+}
+
+#[test]
+fn another_models_component_is_refused() {
+    // A master that mixes up two FMUs' components gets an error, not a misread.
+    let hydraulic = instantiate::<HydraulicActuator>("mixed-up");
+    unsafe {
+        assert_eq!(abi::enter_initialization_mode::<SeaPlant>(hydraulic), ERROR);
+        assert_eq!(
+            abi::do_step::<SeaImpedanceController>(hydraulic, 0.0, 1e-3),
+            ERROR
+        );
+        abi::free_instance::<ElectricActuator>(hydraulic); // ignored: not its instance
+        assert_eq!(
+            abi::enter_initialization_mode::<HydraulicActuator>(hydraulic),
+            OK
+        );
+        abi::free_instance::<HydraulicActuator>(hydraulic);
     }
 }
