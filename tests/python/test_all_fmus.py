@@ -28,3 +28,49 @@ def test_validates_and_runs_default_experiment(name):
     assert r["time"][-1] == pytest.approx(float(md.defaultExperiment.stopTime))
     for o in outputs:
         assert np.all(np.isfinite(r[o])), o
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_rollback_and_serialised_state_continue_identically(name, master):
+    m = master(name)
+    md = m.md
+    inputs = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
+    outputs = [v.valueReference for v in md.modelVariables if v.causality == "output"]
+
+    def started(instance_name):
+        s = m.instantiate(instance_name=instance_name)
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        return s
+
+    a = started("a")
+    t, h = 0.0, 1e-4
+
+    def run(s, t0, n, phase):
+        t = t0
+        for k in range(n):
+            # Inputs that change every step, so the state matters.
+            s.setReal([v.valueReference for v in inputs], [0.1 * np.sin(50 * (t + phase * i)) for i, _ in enumerate(inputs)])
+            s.doStep(t, h)
+            t += h
+        return t
+
+    t = run(a, t, 50, 0.0)
+    state = a.getFMUState()
+    t1 = t
+    run(a, t1, 100, 0.3)
+    first = a.getReal(outputs)
+    a.setFMUState(state)
+    run(a, t1, 100, 0.3)
+    assert a.getReal(outputs) == first
+    blob = a.serializeFMUstate(state)
+    b = started("b")
+    restored = b.deSerializeFMUstate(blob)
+    b.setFMUState(restored)
+    run(b, t1, 100, 0.3)
+    assert b.getReal(outputs) == first
+    for s, st in ((a, state), (b, restored)):
+        s.freeFMUState(st)
+        s.terminate()
+        s.freeInstance()
