@@ -298,7 +298,7 @@ fn fmt_printed(v: Option<f64>, min_decimals: usize) -> String {
     format!("{x:.d$}")
 }
 
-fn write_csv(path: Option<&Path>, csv: &str) -> Result<()> {
+pub(crate) fn write_csv(path: Option<&Path>, csv: &str) -> Result<()> {
     if let Some(p) = path {
         std::fs::write(p, csv).with_context(|| format!("cannot write {}", p.display()))?;
         println!("wrote {}", p.display());

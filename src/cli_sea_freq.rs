@@ -37,16 +37,23 @@ pub struct DelaysArgs {
           allow_negative_numbers = true, default_values_t = TABLE1_FN)]
     f_n: Vec<f64>,
     /// The raised stiffness or damping feedback delay [s].
-    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true, default_value_t = 8e-3)]
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        allow_negative_numbers = true,
+        default_value_t = 8e-3
+    )]
     delay: f64,
     /// Also write the table as CSV to this file.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
 }
 
-/// Frequencies [Hz] from 0.1 to 1000 Hz, 100 per decade, and the same in rad/s.
+/// Frequencies [Hz] from 0.1 to 1000 Hz, 100 per decade (exact decades), and the same in rad/s.
 pub(crate) fn hz_grid() -> (Vec<f64>, Vec<f64>) {
-    let f = freq::log_space(0.1, 1000.0, 401);
+    let f: Vec<f64> = (0..=400)
+        .map(|i| 10f64.powf(i as f64 / 100.0 - 1.0))
+        .collect();
     let w = f.iter().map(|x| 2.0 * PI * x).collect();
     (f, w)
 }
@@ -61,9 +68,13 @@ pub(crate) fn table_line(cells: &[String], widths: &[usize]) -> String {
     parts.join("  ") + "\n"
 }
 
-/// Column widths for `heads`: each header's length, at least 8.
+/// Column widths for `heads`: each header's length, at least 8 (the first at least 12).
 pub(crate) fn widths(heads: &[&str]) -> Vec<usize> {
-    heads.iter().map(|h| h.len().max(8)).collect()
+    heads
+        .iter()
+        .enumerate()
+        .map(|(i, h)| h.len().max(if i == 0 { 12 } else { 8 }))
+        .collect()
 }
 
 /// The SEA at `f_n` with critically damped gains and the given loop dynamics.
@@ -89,7 +100,13 @@ pub fn sea_bode(args: &BodeArgs) -> Result<()> {
          50 Hz velocity and 100 Hz torque-derivative filters, 0.5 ms delays, exact.\n\
          bandwidth = first frequency where |q_j/q_des| falls 3 dB below its DC value (1).\n\n",
     );
-    let heads = ["f_n [Hz]", "bandwidth [Hz]", "peak [dB]", "at [Hz]", "PM [deg]"];
+    let heads = [
+        "f_n [Hz]",
+        "bandwidth [Hz]",
+        "peak [dB]",
+        "at [Hz]",
+        "PM [deg]",
+    ];
     let wd = widths(&heads);
     out.push_str(&table_line(&heads.map(String::from), &wd));
     let mut columns = Vec::new();
@@ -97,11 +114,14 @@ pub fn sea_bode(args: &BodeArgs) -> Result<()> {
         let cl = |s| sea.closed_loop(s);
         let pts = bode(&cl, &w);
         let bw = freq::bandwidth(&cl, &default_grid()).map(|x| x / (2.0 * PI));
-        let (i_peak, peak) = pts
-            .iter()
-            .map(|p| p.mag_db())
-            .enumerate()
-            .fold((0, f64::NEG_INFINITY), |a, (i, m)| if m > a.1 { (i, m) } else { a });
+        let (i_peak, peak) =
+            pts.iter()
+                .map(|p| p.mag_db())
+                .enumerate()
+                .fold(
+                    (0, f64::NEG_INFINITY),
+                    |a, (i, m)| if m > a.1 { (i, m) } else { a },
+                );
         out.push_str(&table_line(
             &[
                 format!("{f_n}"),

@@ -2,13 +2,12 @@
 //! seed 002 S(19) for the four cases of Fig. 6, with a load inertia for
 //! Fig. 7, and the asymptotes S(20)-(23) the paper derives for them.
 
-use std::f64::consts::PI;
 use std::path::PathBuf;
 
 use anyhow::{bail, Result};
 use clap::Args;
 
-use actuator_fmus::analysis::freq::{bode, BodePoint};
+use actuator_fmus::analysis::freq::{bode, wrap_pi, BodePoint};
 use actuator_fmus::analysis::sea_loop::{LoopDynamics, SeaLoop};
 use actuator_fmus::analysis::Complex;
 use actuator_fmus::control::{critically_damped_gains, Gains, SeaModel};
@@ -22,10 +21,20 @@ type C64 = Complex<f64>;
 #[derive(Args)]
 pub struct ImpedanceArgs {
     /// Natural frequency f_n [Hz] of the critically damped gains (Fig. 6 uses 30 Hz).
-    #[arg(long = "fn", value_name = "HZ", allow_negative_numbers = true, default_value_t = 30.0)]
+    #[arg(
+        long = "fn",
+        value_name = "HZ",
+        allow_negative_numbers = true,
+        default_value_t = 30.0
+    )]
     f_n: f64,
     /// Load inertia(s) I_j at the joint [kg.m2], comma separated: adds Z + I_j s (Fig. 7).
-    #[arg(long, value_name = "KG_M2,...", value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "KG_M2,...",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
     load_inertia: Vec<f64>,
     /// Torque-derivative filter cut-off [Hz] added to all four cases (default: none,
     /// as S(21) and S(22) assume; 100 gives the loops of the paper's Fig. 6 phase margins).
@@ -130,7 +139,7 @@ fn deviation(a: C64, b: C64) -> (f64, f64) {
     let ratio = a / b;
     (
         100.0 * (ratio.norm() - 1.0),
-        actuator_fmus::analysis::freq::wrap_pi(ratio.arg()).to_degrees(),
+        wrap_pi(ratio.arg()).to_degrees(),
     )
 }
 
@@ -142,6 +151,10 @@ pub fn sea_impedance(args: &ImpedanceArgs) -> Result<()> {
         .find(|i| !(i.is_finite() && **i > 0.0))
     {
         bail!("load inertia I_j = {bad} kg.m2 must be finite and > 0");
+    }
+    let li = &args.load_inertia;
+    if let Some(dup) = li.iter().enumerate().find(|(k, i)| li[..*k].contains(i)) {
+        bail!("load inertia I_j = {} kg.m2 is given twice", dup.1);
     }
     if let Some(f) = args.torque_filter {
         if !(f.is_finite() && f > 0.0) {
@@ -175,7 +188,8 @@ pub fn sea_impedance(args: &ImpedanceArgs) -> Result<()> {
          cases: ideal, 50 Hz velocity filter, 0.5 ms delays, both; {torque_filter} in all four.\n\
          low: Z at {} Hz vs S(20) K_q/(jw) (scale {:.4}, k_tau read as beta); high: Z at {} Hz\n\
          vs S(21) (ideal), S(22) (delays only) or S(23) k/(jw) (any filter).\n\
-         paper: PM > 54 deg for the two cases without, > 16 deg for the two with the velocity filter.\n\n",
+         paper: PM > 54 deg for the two cases without, > 16 deg for the two with the velocity filter\n\
+         (outer loop; the 54 deg holds with the 100 Hz torque-derivative filter: --torque-filter 100).\n\n",
         args.f_n, gains.k_q, gains.b_q, gains.k_t, gains.b_t, f[0], asym.s20_scale(), f[f.len() - 1]
     );
     let heads = [
@@ -268,6 +282,5 @@ fn csv(args: &ImpedanceArgs, cases: &[Case], seas: &[SeaLoop], asym: &Asymptotes
         }
         text.push('\n');
     }
-    let _ = PI;
     text
 }

@@ -1,7 +1,10 @@
 //! Command-line tool: generate model descriptions, package the FMUs, and
-//! print the SEA analyses of seed 002 (`table1`, `gain-scale`).
+//! print the SEA analyses of seed 002 (`table1`, `gain-scale`, `sea-bode`,
+//! `sea-impedance`, `sea-delays`).
 
 mod cli_sea;
+mod cli_sea_freq;
+mod cli_sea_impedance;
 
 use std::path::PathBuf;
 
@@ -43,6 +46,12 @@ enum Command {
     Table1(cli_sea::Table1Args),
     /// Gain-scale trade-off of seed 002 Fig. 5a: phase margin, settling time, overshoot vs GS.
     GainScale(cli_sea::GainScaleArgs),
+    /// Closed-loop Bode data q_j/q_des of seed 002 Fig. 8 per f_n, and the -3 dB bandwidths.
+    SeaBode(cli_sea_freq::BodeArgs),
+    /// SEA impedance Z(jw) of seed 002 Figs. 6, 7 (four cases, load inertia) with its asymptotes.
+    SeaImpedance(cli_sea_impedance::ImpedanceArgs),
+    /// Phase margin with an 8 ms stiffness or damping delay (seed 002 Fig. 4 b, c) per f_n.
+    SeaDelays(cli_sea_freq::DelaysArgs),
 }
 
 fn main() -> Result<()> {
@@ -57,6 +66,9 @@ fn main() -> Result<()> {
         }
         Command::Table1(args) => cli_sea::table1(&args),
         Command::GainScale(args) => cli_sea::gain_scale(&args),
+        Command::SeaBode(args) => cli_sea_freq::sea_bode(&args),
+        Command::SeaImpedance(args) => cli_sea_impedance::sea_impedance(&args),
+        Command::SeaDelays(args) => cli_sea_freq::sea_delays(&args),
     }
 }
 

@@ -130,3 +130,148 @@ fn gain_scale_shows_fig5_trade_off() {
     let prod = |r: &[String]| cell(r, 1) * cell(r, 3);
     assert!((prod(&r2) / prod(&r1) - 1.0).abs() < 1e-3);
 }
+
+/// A CSV file written by the binary, as named columns of numbers.
+struct Csv {
+    head: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Csv {
+    fn read(path: &std::path::Path) -> Csv {
+        let text = std::fs::read_to_string(path).expect("CSV written");
+        let mut lines = text.lines();
+        let head = lines.next().unwrap().split(',').map(String::from).collect();
+        let rows = lines
+            .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+            .collect();
+        Csv { head, rows }
+    }
+
+    fn col(&self, name: &str) -> Vec<f64> {
+        let i = self
+            .head
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.head));
+        self.rows.iter().map(|r| r[i]).collect()
+    }
+}
+
+/// Runs `args` plus `--csv <tmp>/out.csv`, checks success, returns stdout and the CSV.
+fn run_csv(args: &[&str]) -> (String, Csv) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("out.csv");
+    let mut all = args.to_vec();
+    all.extend(["--csv", path.to_str().unwrap()]);
+    let o = run(&all);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    (stdout(&o), Csv::read(&path))
+}
+
+#[test]
+fn sea_bode_bandwidth_grows_with_natural_frequency() {
+    let (text, csv) = run_csv(&["sea-bode"]);
+    // Fig. 8: larger f_n, higher closed-loop bandwidth. Summary columns:
+    // f_n, bandwidth [Hz], peak [dB], at [Hz], PM.
+    let fns = [12.0, 14.0, 16.0, 18.0, 20.0];
+    let bw: Vec<f64> = fns.iter().map(|&f| cell(&row(&text, f), 1)).collect();
+    assert!(bw.windows(2).all(|p| p[1] > p[0]), "{bw:?}");
+    // Grid 0.1 ... 1000 Hz; q_j follows q_des at low frequency (0 dB, 0 deg).
+    let f = csv.col("f_hz");
+    assert!((f[0] - 0.1).abs() < 1e-12 && (f[f.len() - 1] - 1000.0).abs() < 1e-9);
+    for (&fn_, &b) in fns.iter().zip(&bw) {
+        let mag = csv.col(&format!("magnitude_db_fn{fn_}"));
+        let phase = csv.col(&format!("phase_deg_fn{fn_}"));
+        assert!(mag[0].abs() < 0.01 && phase[0].abs() < 1.0, "{fn_} Hz");
+        // The printed bandwidth is where the CSV magnitude crosses -3 dB.
+        let i = f.iter().position(|&x| x > b).unwrap();
+        assert!(mag[i - 1] > -3.02 && mag[i] < -2.98, "{fn_} Hz: {b}");
+    }
+}
+
+#[test]
+fn sea_impedance_meets_the_papers_asymptotes() {
+    let (text, csv) = run_csv(&["sea-impedance", "--load-inertia", "0.05"]);
+    let f = csv.col("f_hz");
+    let (lo, hi) = (0, f.len() - 1);
+    assert!((f[lo] - 0.1).abs() < 1e-12 && (f[hi] - 1000.0).abs() < 1e-9);
+    let w = |i: usize| 2.0 * std::f64::consts::PI * f[i];
+    // S(20): at 0.1 Hz every case is the virtual stiffness K_q/(jw), with
+    // K_q = 293.6 N.m/rad printed in the Fig. 6 caption (f_n = 30 Hz).
+    for case in ["ideal", "filter", "delay", "filter_delay"] {
+        let z = csv.col(&format!("{case}_mag"))[lo];
+        let e = 293.6 / w(lo);
+        assert!((z / e - 1.0).abs() < 0.05, "{case}: {z} vs {e}");
+        assert!((csv.col(&format!("{case}_phase_deg"))[lo] + 90.0).abs() < 3.0);
+    }
+    // S(21): the ideal case tends to k (I_m + beta B_t B_q) / (I_m jw), with
+    // the SPEC's plant constants and the Fig. 6 caption's B_t, B_q.
+    let (k, im, beta) = (219.0, 0.2223, 5.134);
+    let e = k * (im + beta * 0.146 * 2.49) / (im * w(hi));
+    let z = csv.col("ideal_mag")[hi];
+    assert!((z / e - 1.0).abs() < 0.05, "ideal at 1 kHz: {z} vs {e}");
+    // Fig. 7: with a load inertia the impedance tends to I_j jw.
+    for case in ["ideal", "filter", "delay", "filter_delay"] {
+        let z = csv.col(&format!("{case}_load0.05_mag"))[hi];
+        let e = 0.05 * w(hi);
+        assert!((z / e - 1.0).abs() < 0.05, "{case} + load: {z} vs {e}");
+    }
+    // The printed summary names each case and its high-frequency asymptote.
+    assert_eq!(row_named(&text, "ideal")[4], "S(21)");
+    assert_eq!(row_named(&text, "delay")[4], "S(22)");
+    assert_eq!(row_named(&text, "filter")[4], "S(23)");
+}
+
+/// Whitespace-separated cells of the row whose first cell is `key`.
+fn row_named(text: &str, key: &str) -> Vec<String> {
+    text.lines()
+        .map(|l| l.split_whitespace().map(String::from).collect::<Vec<_>>())
+        .find(|cells| cells.first().map(String::as_str) == Some(key))
+        .unwrap_or_else(|| panic!("no row {key} in\n{text}"))
+}
+
+#[test]
+fn sea_delays_damping_delay_is_the_more_sensitive() {
+    let (text, csv) = run_csv(&["sea-delays", "--fn", "14"]);
+    // Columns: f_n, PM default, PM with T_qs = 8 ms, PM with T_qd = 8 ms.
+    let r = row(&text, 14.0);
+    let (dflt, stiff, damp) = (cell(&r, 1), cell(&r, 2), cell(&r, 3));
+    // Table I prints 47.0 deg for the defaults at 14 Hz.
+    assert!((dflt - 47.0).abs() <= 0.5, "{dflt}");
+    // Fig. 4 (b), (c): both delays cost margin, the damping delay more.
+    assert!(damp < stiff && stiff < dflt, "{r:?}");
+    assert_eq!(csv.col("delay_s"), vec![0.008]);
+    assert!((csv.col("phase_margin_damping_delay_deg")[0] - damp).abs() < 0.01);
+}
+
+#[test]
+fn sea_frequency_subcommands_reject_bad_arguments() {
+    for (args, needle) in [
+        (&["sea-bode", "--fn", "14,x"][..], "x"),
+        (&["sea-bode", "--fn", "-1"], "f_n = -1"),
+        (&["sea-bode", "--fn", "5"], "f_n = 5 Hz"),
+        (&["sea-impedance", "--load-inertia", "-0.1"], "I_j = -0.1"),
+        (&["sea-impedance", "--load-inertia", "inf"], "I_j = inf"),
+        (
+            &["sea-impedance", "--load-inertia", "0.1,0.1"],
+            "given twice",
+        ),
+        (&["sea-impedance", "--fn", "nan"], "NaN"),
+        (&["sea-impedance", "--torque-filter", "0"], "cut-off = 0"),
+        (&["sea-delays", "--delay", "-0.001"], "delay = -0.001"),
+        (&["sea-delays", "--delay", "nan"], "delay = NaN"),
+        (&["sea-delays", "--fn", ""], "--fn"),
+    ] {
+        let o = run(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?} succeeded");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("missing").join("x.csv");
+    let o = run(&["sea-delays", "--csv", bad.to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("cannot write"));
+}
