@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SeaImpedanceController" guid="{b41cc0c5-3774-5bde-b2ca-854e9090721f}" description="Cascaded impedance and torque controller of a series elastic actuator with critically damped gains (seed 002)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SeaImpedanceController" guid="{2f98fd43-f41b-5245-8326-9a478ad787c6}" description="Cascaded impedance and torque controller of a series elastic actuator with critically damped gains (seed 002)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SeaImpedanceController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -116,7 +116,7 @@
       <Real declaredType="Dimensionless" unit="1" start="1" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="gain_mode" valueReference="102" description="How the gains are chosen: critically damped from natural_frequency, or manual" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1"/>
+      <Enumeration declaredType="GainMode" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="stiffness_gain" valueReference="103" description="Manual virtual stiffness K_q (gain_mode = manual)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="RotationalSpringConstant" unit="N.m/rad" start="83" min="0"/>

@@ -10,6 +10,7 @@
 //! * `analysis`: polynomials, transfer functions with exact delays, margins,
 //!   step responses, and the SEA loop analysis of seed 002
 //! * `control`: controller design (critically damped SEA gains, seed 002)
+//! * `signals`: reference signals (step, ramp, sine, chirp, impulse)
 
 pub mod analysis;
 pub mod control;
@@ -18,6 +19,7 @@ pub mod model_description;
 pub mod models;
 pub mod packaging;
 pub mod physics;
+pub mod signals;
 pub mod solver;
 pub mod units;
 

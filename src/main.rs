@@ -1,12 +1,15 @@
-//! Command-line tool: generate model descriptions, package the FMUs, and
-//! print the SEA analyses of seed 002 (`table1`, `gain-scale`, `sea-bode`,
+//! Command-line tool: generate model descriptions, package the FMUs and the
+//! SSP systems, co-simulate them (`run`), and print the SEA analyses of seed 002 (`table1`, `gain-scale`, `sea-bode`,
 //! `sea-impedance`, `sea-delays`).
 
 mod cli_sea;
 mod cli_sea_freq;
 mod cli_sea_impedance;
+mod cli_seed000;
+mod runner;
 
 use std::path::PathBuf;
+use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
@@ -34,7 +37,7 @@ enum Command {
         #[arg(long)]
         check: bool,
     },
-    /// Package every FMU as <out>/<Name>.fmu from the built shared libraries.
+    /// Package every FMU as <out>/<Name>.fmu from the built shared libraries, and every system as <out>/<System>.ssp.
     Package {
         /// Where cargo put lib<Name>.so.
         #[arg(long, default_value = "target/release")]
@@ -42,6 +45,12 @@ enum Command {
         #[arg(long, default_value = "dist")]
         out: PathBuf,
     },
+    /// Seed 000 PID auto-tuning: gains, margins and settling times, compensated and not.
+    Tune(cli_seed000::TuneArgs),
+    /// Seed 000 Fig. 8: electric open-loop dominant poles vs the load zero per compensation gain.
+    Fig8Poles(cli_seed000::Fig8Args),
+    /// Co-simulate a system (.ssp) or one FMU (.fmu) with a fixed-step master; CSV of chosen variables.
+    Run(runner::RunArgs),
     /// Table I of seed 002: critically damped SEA gains and phase margins next to the paper's.
     Table1(cli_sea::Table1Args),
     /// Gain-scale trade-off of seed 002 Fig. 5a: phase margin, settling time, overshoot vs GS.
@@ -54,16 +63,35 @@ enum Command {
     SeaDelays(cli_sea_freq::DelaysArgs),
 }
 
-fn main() -> Result<()> {
-    match Cli::parse().command {
+/// Errors are printed here, one line with their causes, so that no
+/// backtrace follows them even when RUST_BACKTRACE is set.
+fn main() -> ExitCode {
+    match run(Cli::parse().command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(command: Command) -> Result<()> {
+    match command {
         Command::ModelDescription { out, check } => model_descriptions(&out, check),
         Command::Package { lib_dir, out } => {
             for fmu in packaging::all_fmus() {
                 let path = packaging::write_fmu(&fmu, &lib_dir, &out)?;
                 println!("wrote {}", path.display());
             }
+            for system in packaging::systems::all_systems() {
+                let path = packaging::ssp::write_ssp(&system, &out, &out)?;
+                println!("wrote {}", path.display());
+            }
             Ok(())
         }
+        Command::Tune(args) => cli_seed000::tune(&args),
+        Command::Fig8Poles(args) => cli_seed000::fig8_poles(&args),
+        Command::Run(args) => runner::run(&args),
         Command::Table1(args) => cli_sea::table1(&args),
         Command::GainScale(args) => cli_sea::gain_scale(&args),
         Command::SeaBode(args) => cli_sea_freq::sea_bode(&args),

@@ -131,7 +131,18 @@ pub const VOLT_SECOND_PER_RADIAN: Unit = unit(
     &[],
 );
 
+/// No unit at all: for a variable whose physical meaning is set by what a
+/// master connects it to (the output of `ReferenceSignal` may drive an angle,
+/// a force or a torque). The model description omits its `unit` and
+/// `declaredType`, so a unit-checking master accepts it on any input.
+pub const NONE: Unit = unit("", "", [0, 0, 0, 0, 0, 0, 0, 0], &[]);
+
 impl Unit {
+    /// True for [`NONE`].
+    pub fn is_none(&self) -> bool {
+        self.name.is_empty()
+    }
+
     /// The display unit with this name, if the unit has one.
     pub fn display_unit(&self, name: &str) -> Option<&DisplayUnit> {
         self.display.iter().find(|d| d.name == name)
@@ -149,5 +160,38 @@ pub const AMPERE_SECOND_PER_NEWTON_METRE: Unit = unit(
     "A.s/(N.m)",
     "TorqueRateToCurrentGain",
     [-1, -2, 3, 1, 0, 0, 0, 0],
+    &[],
+);
+
+// PID gains of the seed 000 controllers (valve command per force, voltage per torque).
+pub const PER_NEWTON: Unit = unit("1/N", "ForceToCommandGain", [-1, -1, 2, 0, 0, 0, 0, 0], &[]);
+pub const PER_NEWTON_SECOND: Unit = unit(
+    "1/(N.s)",
+    "ForceIntegralGain",
+    [-1, -1, 1, 0, 0, 0, 0, 0],
+    &[],
+);
+pub const SECOND_PER_NEWTON: Unit = unit(
+    "s/N",
+    "ForceDerivativeGain",
+    [-1, -1, 3, 0, 0, 0, 0, 0],
+    &[],
+);
+pub const VOLT_PER_NEWTON_METRE: Unit = unit(
+    "V/(N.m)",
+    "TorqueToVoltageGain",
+    [0, 0, -1, -1, 0, 0, 0, 0],
+    &[],
+);
+pub const VOLT_PER_NEWTON_METRE_SECOND: Unit = unit(
+    "V/(N.m.s)",
+    "TorqueIntegralGain",
+    [0, 0, -2, -1, 0, 0, 0, 0],
+    &[],
+);
+pub const VOLT_SECOND_PER_NEWTON_METRE: Unit = unit(
+    "V.s/(N.m)",
+    "TorqueDerivativeGain",
+    [0, 0, 0, -1, 0, 0, 0, 0],
     &[],
 );

@@ -12,7 +12,8 @@ use actuator_fmus::fmi2::{Causality, FmuModel, Kind, Variability};
 use actuator_fmus::fmi_sys::fmi2::*;
 use actuator_fmus::model_description::guid;
 use actuator_fmus::models::{
-    ElectricActuator, HydraulicActuator, SeaImpedanceController, SeaPlant,
+    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
+    ReferenceSignal, SeaImpedanceController, SeaPlant,
 };
 
 /// Run a generic check for every FMU of the project.
@@ -20,23 +21,28 @@ macro_rules! each_fmu {
     ($check:ident) => {
         $check::<HydraulicActuator>();
         $check::<ElectricActuator>();
+        $check::<HydraulicForceController>();
+        $check::<ElectricTorqueController>();
         $check::<SeaPlant>();
         $check::<SeaImpedanceController>();
+        $check::<ReferenceSignal>();
     };
 }
 
 fn first_real<M: FmuModel>(causality: Causality, fixed: bool) -> (u32, f64) {
-    M::variables()
-        .iter()
-        .find_map(|v| match v.kind {
-            Kind::Real { start, .. }
-                if v.causality == causality && (!fixed || v.variability == Variability::Fixed) =>
-            {
-                Some((v.value_reference, start.unwrap_or(0.0)))
-            }
-            _ => None,
-        })
-        .expect("declared")
+    find_real::<M>(causality, fixed).expect("declared")
+}
+
+/// The first Real of this causality, if any (ReferenceSignal has no input).
+fn find_real<M: FmuModel>(causality: Causality, fixed: bool) -> Option<(u32, f64)> {
+    M::variables().iter().find_map(|v| match v.kind {
+        Kind::Real { start, .. }
+            if v.causality == causality && (!fixed || v.variability == Variability::Fixed) =>
+        {
+            Some((v.value_reference, start.unwrap_or(0.0)))
+        }
+        _ => None,
+    })
 }
 
 static MESSAGES: Mutex<Vec<(String, u32, String)>> = Mutex::new(Vec::new());
@@ -280,10 +286,10 @@ type Call = Box<dyn Fn(fmi2Component) -> fmi2Status>;
 fn calls<M: FmuModel>() -> Vec<(&'static str, Call, &'static [S])> {
     use S::*;
     const LIVE: &[S] = &[Instantiated, Init, StepComplete, Terminated, Error];
-    let (input, u) = first_real::<M>(Causality::Input, false);
+    let input = find_real::<M>(Causality::Input, false);
     let (param, p) = first_real::<M>(Causality::Parameter, true);
     let (output, _) = first_real::<M>(Causality::Output, false);
-    unsafe {
+    let mut calls: Vec<(&'static str, Call, &'static [S])> = unsafe {
         vec![
             (
                 "fmi2SetupExperiment",
@@ -320,11 +326,6 @@ fn calls<M: FmuModel>() -> Vec<(&'static str, Call, &'static [S])> {
                 &[Init, StepComplete, Terminated, Error],
             ),
             (
-                "fmi2SetReal(input)",
-                Box::new(move |c| abi::set_real::<M>(c, [input].as_ptr(), 1, [u].as_ptr())),
-                &[Instantiated, Init, StepComplete],
-            ),
-            (
                 "fmi2SetReal(fixed parameter)",
                 Box::new(move |c| abi::set_real::<M>(c, [param].as_ptr(), 1, [p].as_ptr())),
                 &[Instantiated, Init],
@@ -356,13 +357,23 @@ fn calls<M: FmuModel>() -> Vec<(&'static str, Call, &'static [S])> {
                 &[StepComplete, Terminated],
             ),
         ]
+    };
+    if let Some((input, u)) = input {
+        calls.push((
+            "fmi2SetReal(input)",
+            Box::new(move |c| unsafe { abi::set_real::<M>(c, [input].as_ptr(), 1, [u].as_ptr()) }),
+            &[Instantiated, Init, StepComplete],
+        ));
     }
+    calls
 }
 
 fn check_state_table<M: FmuModel>() {
     use S::*;
     let mut checked = 0;
-    for (name, call, allowed) in calls::<M>() {
+    let calls = calls::<M>();
+    let expected = calls.len() * 4;
+    for (name, call, allowed) in calls {
         for s in [Instantiated, Init, StepComplete, Terminated, Error] {
             let inst = format!("table-{}-{name}-{s:?}", M::NAME);
             let Some(c) = in_state::<M>(&inst, s) else {
@@ -391,7 +402,7 @@ fn check_state_table<M: FmuModel>() {
             checked += 1;
         }
     }
-    assert!(checked >= 13 * 4, "{}: {checked} cases", M::NAME);
+    assert!(checked >= expected, "{}: {checked} cases", M::NAME);
 }
 
 #[test]

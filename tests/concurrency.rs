@@ -9,7 +9,8 @@ use actuator_fmus::fmi2::instance::Value;
 use actuator_fmus::fmi2::{abi, BaseType, Causality, FmuModel, Instance, Kind};
 use actuator_fmus::fmi_sys::fmi2::*;
 use actuator_fmus::models::{
-    ElectricActuator, HydraulicActuator, SeaImpedanceController, SeaPlant,
+    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
+    SeaImpedanceController, SeaPlant,
 };
 
 fn inputs<M: FmuModel>() -> Vec<u32> {
@@ -82,6 +83,8 @@ fn concurrent_equals_sequential<M: FmuModel>() {
 fn hundred_instances_on_four_threads_match_sequential_runs() {
     concurrent_equals_sequential::<HydraulicActuator>();
     concurrent_equals_sequential::<ElectricActuator>();
+    concurrent_equals_sequential::<HydraulicForceController>();
+    concurrent_equals_sequential::<ElectricTorqueController>();
     concurrent_equals_sequential::<SeaPlant>();
     concurrent_equals_sequential::<SeaImpedanceController>();
 }

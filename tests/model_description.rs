@@ -6,7 +6,8 @@ use std::str::FromStr;
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind};
 use actuator_fmus::model_description::{guid, model_description_xml};
 use actuator_fmus::models::{
-    ElectricActuator, HydraulicActuator, SeaImpedanceController, SeaPlant,
+    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
+    ReferenceSignal, SeaImpedanceController, SeaPlant,
 };
 use actuator_fmus::packaging::all_fmus;
 use fmi::fmi2::schema::Fmi2ModelDescription;
@@ -87,11 +88,14 @@ fn check_model<M: FmuModel>() {
 fn every_model_description_is_consistent() {
     check_model::<HydraulicActuator>();
     check_model::<ElectricActuator>();
+    check_model::<HydraulicForceController>();
+    check_model::<ElectricTorqueController>();
     check_model::<SeaPlant>();
     check_model::<SeaImpedanceController>();
+    check_model::<ReferenceSignal>();
     assert_eq!(
         all_fmus().len(),
-        4,
+        7,
         "a new FMU needs a check_model line here"
     );
 }

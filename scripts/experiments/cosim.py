@@ -122,3 +122,56 @@ def step_metrics(t: np.ndarray, y: np.ndarray, t_step: float, final: float) -> d
     outside = np.nonzero(np.abs(yy - 1.0) > 0.02)[0]
     settle = tt[outside[-1] + 1] if len(outside) and outside[-1] + 1 < len(tt) else (0.0 if not len(outside) else np.inf)
     return {"rise_time": float(rise), "overshoot": float(max(yy.max() - 1.0, 0.0)), "settling_time": float(settle)}
+
+
+HYDRAULIC_CONNECTIONS = [
+    ("ctrl", "valve_command", "plant", "valve_command"),
+    ("plant", "force", "ctrl", "force_measured"),
+    ("plant", "position", "ctrl", "position_measured"),
+    ("plant", "velocity", "ctrl", "velocity_measured"),
+    ("plant", "pressure_a", "ctrl", "pressure_a_measured"),
+    ("plant", "pressure_b", "ctrl", "pressure_b_measured"),
+]
+
+ELECTRIC_CONNECTIONS = [
+    ("ctrl", "voltage", "plant", "voltage"),
+    ("plant", "torque", "ctrl", "torque_measured"),
+    ("plant", "angular_velocity", "ctrl", "velocity_measured"),
+]
+
+
+def hydraulic_loop(dist: str, ctrl_params: dict | None = None, plant_params: dict | None = None) -> Loop:
+    """HydraulicForceController + HydraulicActuator (seed 000 Fig. 3 with H(10))."""
+    return Loop(
+        slaves={
+            "ctrl": Slave(f"{dist}/HydraulicForceController.fmu", "ctrl", ctrl_params),
+            "plant": Slave(f"{dist}/HydraulicActuator.fmu", "plant", plant_params),
+        },
+        connections=HYDRAULIC_CONNECTIONS,
+    )
+
+
+def electric_loop(dist: str, ctrl_params: dict | None = None, plant_params: dict | None = None) -> Loop:
+    """ElectricTorqueController + ElectricActuator (seed 000 Fig. 4 with H(11))."""
+    return Loop(
+        slaves={
+            "ctrl": Slave(f"{dist}/ElectricTorqueController.fmu", "ctrl", ctrl_params),
+            "plant": Slave(f"{dist}/ElectricActuator.fmu", "plant", plant_params),
+        },
+        connections=ELECTRIC_CONNECTIONS,
+    )
+
+
+def force_step(kind: str, dist: str, amplitude: float, ctrl_params=None, plant_params=None, t_end=0.3, h=1e-4):
+    """Closed-loop response to a reference step at t = 0: (recorded signals, controller figures)."""
+    loop = (hydraulic_loop if kind == "hydraulic" else electric_loop)(dist, ctrl_params, plant_params)
+    ref, meas = ("force_reference", "force") if kind == "hydraulic" else ("torque_reference", "torque")
+    loop.drive.append(step_input("ctrl", ref, amplitude, 0.0))
+    try:
+        ctrl = loop.slaves["ctrl"]
+        figures = {n: ctrl.get(n) for n in ("proportional_gain_used", "integral_gain_used", "derivative_gain_used",
+                                            "derivative_filter_time_used", "phase_margin", "predicted_settling_time")}
+        r = loop.run(t_end, h, [("plant", meas)])
+    finally:
+        loop.free()
+    return r["time"], r[f"plant.{meas}"], figures

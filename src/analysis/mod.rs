@@ -8,6 +8,13 @@
 //!   closed-loop bandwidth
 //! * [`step`]: exact (zero-order-hold) step responses of rational models,
 //!   settling time, rise time, overshoot
+//! * [`sampled`]: sampled-data loops at a communication step: exact ZOH
+//!   plants evaluated on the unit circle, the one-step controller delay,
+//!   margins, closed-loop poles and step responses with a proven horizon
+//! * [`hydraulic_linear`]: seed 000's linearised hydraulic force dynamics,
+//!   H(5), H(10), H(12)-H(16), with the spool in series
+//! * [`electric_linear`]: seed 000's voltage-to-torque dynamics H(7), the
+//!   compensated form H(11) and the open-loop poles of Fig. 8
 //! * [`sea_loop`]: the SEA under cascaded impedance + torque control of
 //!   seed 002 (Zhao, Paine & Sentis): the loops of Fig. 3, their margins
 //!   (Table I), closed loop S(14) and impedance S(19)-(23); the gains come
@@ -17,8 +24,11 @@
 //! evaluate `e^{-j w T}` exactly. Time responses are computed only for
 //! delay-free rational models.
 
+pub mod electric_linear;
 pub mod freq;
+pub mod hydraulic_linear;
 pub mod poly;
+pub mod sampled;
 pub mod sea_loop;
 pub mod step;
 pub mod tf;

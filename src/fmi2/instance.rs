@@ -337,6 +337,7 @@ impl<M: FmuModel> Instance<M> {
         if let Some(tol) = tolerance {
             self.sim.model.set_tolerance(tol);
         }
+        self.sim.model.set_start_time(start_time);
         self.sim.time = start_time;
         self.sim.stop_time = stop_time;
         Ok(())

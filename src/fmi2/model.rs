@@ -74,4 +74,9 @@ pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'sta
     /// The relative tolerance a master passed to fmi2SetupExperiment, for
     /// models with an error-controlled integrator.
     fn set_tolerance(&mut self, _relative: f64) {}
+
+    /// The startTime a master passed to fmi2SetupExperiment, for models
+    /// whose outputs at initialisation depend on the time (a reference
+    /// signal); `initialize` runs after it.
+    fn set_start_time(&mut self, _time: f64) {}
 }

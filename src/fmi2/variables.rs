@@ -281,9 +281,11 @@ impl<M> Variable<M> {
         matches!(self.causality, Causality::Parameter | Causality::Input)
     }
 
+    /// The unit of a Real variable; None for other types and for unit-less
+    /// Reals ([`crate::units::NONE`]).
     pub fn unit(&self) -> Option<&'static Unit> {
         match self.kind {
-            Kind::Real { unit, .. } => Some(unit),
+            Kind::Real { unit, .. } if !unit.is_none() => Some(unit),
             _ => None,
         }
     }

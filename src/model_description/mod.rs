@@ -63,9 +63,9 @@ fn scalar_variable<M>(v: &Variable<M>) -> ScalarVariable {
         boolean: None,
         enumeration: None,
     };
+    let unit = v.unit();
     match v.kind {
         Kind::Real {
-            unit,
             display_unit,
             start,
             min,
@@ -73,12 +73,24 @@ fn scalar_variable<M>(v: &Variable<M>) -> ScalarVariable {
             ..
         } => {
             sv.real = Some(RealAttrs {
-                declared_type: Some(unit.quantity.into()),
-                unit: Some(unit.name.into()),
+                declared_type: unit.map(|u| u.quantity.into()),
+                unit: unit.map(|u| u.name.into()),
                 display_unit: display_unit.map(Into::into),
                 start: start.map(format_real),
                 min: min.map(format_real),
                 max: max.map(format_real),
+            })
+        }
+        // An Enumeration is read and written with fmi2Get/SetInteger, but
+        // declared as such so masters show (and SSP files name) its items.
+        Kind::Integer {
+            start,
+            enumeration: Some(e),
+            ..
+        } => {
+            sv.enumeration = Some(EnumerationAttrs {
+                declared_type: e.name.into(),
+                start: start.map(|x| x.to_string()),
             })
         }
         Kind::Integer {

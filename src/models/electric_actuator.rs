@@ -1,6 +1,8 @@
 //! The ElectricActuator FMU: declaration of its variables and the
 //! integration of `physics::electric` over one communication step.
 
+use std::sync::LazyLock;
+
 use serde::{Deserialize, Serialize};
 
 use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Variable};
@@ -37,7 +39,8 @@ pub const TOLERANCES: Tolerances<4> = Tolerances {
 
 type E = ElectricActuator;
 
-static VARIABLES: &[Variable<E>] = &[
+static VARIABLES: LazyLock<Vec<Variable<E>>> = LazyLock::new(|| {
+    let mut v = vec![
     // Inputs
     real_var!(E, "voltage", 0, VOLT, u.voltage)
         .input(0.0)
@@ -68,57 +71,23 @@ static VARIABLES: &[Variable<E>] = &[
     real_out!(E, "current", 15, AMPERE, |m: &E| m.current)
         .output()
         .describe("Motor current I = (V - K_w theta_m') / R with the voltage held over the last step"),
-    // Parameters
-    real_var!(E, "gear_ratio", 100, ONE, p.gear_ratio)
-        .parameter(100.0)
-        .range(Some(0.0), None)
-        .describe("Harmonic-drive reduction ratio N, motor turns per load turn (seed 000: 100)"),
-    real_var!(E, "transmission_stiffness", 101, NEWTON_METRE_PER_RADIAN, p.transmission_stiffness)
-        .parameter(2.7e4)
-        .range(Some(0.0), None)
-        .describe("Torsional stiffness K_te of the transmission, load side (seed 000: 2.7e4 N.m/rad)"),
-    real_var!(E, "motor_inertia", 102, KILOGRAM_SQUARE_METRE, p.motor_inertia)
-        .parameter(4.0e-5)
-        .range(Some(0.0), None)
-        .describe("Rotor inertia J_m, motor side"),
-    real_var!(E, "motor_damping", 103, NEWTON_METRE_SECOND_PER_RADIAN, p.motor_damping)
-        .parameter(1.0e-4)
-        .range(Some(0.0), None)
-        .describe("Viscous friction B_m of rotor and gear box, motor side"),
-    real_var!(E, "torque_constant", 104, NEWTON_METRE_PER_AMPERE, p.torque_constant)
-        .parameter(0.1)
-        .range(Some(0.0), None)
-        .describe("Motor torque constant K_i"),
-    real_var!(E, "back_emf_constant", 105, VOLT_SECOND_PER_RADIAN, p.back_emf_constant)
-        .parameter(0.1)
-        .range(Some(0.0), None)
-        .describe("Motor back-emf constant K_w"),
-    real_var!(E, "resistance", 106, OHM, p.resistance)
-        .parameter(1.0)
-        .range(Some(0.0), None)
-        .describe("Winding resistance R"),
-    real_var!(E, "voltage_limit", 107, VOLT, p.voltage_limit)
-        .parameter(48.0)
-        .range(Some(0.0), None)
-        .describe("Supply voltage: the voltage input is clamped to plus or minus this value"),
-    real_var!(E, "load_inertia", 108, KILOGRAM_SQUARE_METRE, p.load_inertia)
-        .parameter(1.0)
-        .range(Some(0.0), None)
-        .describe("Load inertia J_l, load side (seed 000 Fig. 6: 1 kg.m2)"),
-    real_var!(E, "load_damping", 109, NEWTON_METRE_SECOND_PER_RADIAN, p.load_damping)
-        .parameter(1.0)
-        .range(Some(0.0), None)
-        .describe("Viscous load damping B_l, load side (seed 000 Fig. 6: 1 N.m.s/rad)"),
-    // Calculated parameters
-    real_out!(E, "stall_torque", 200, NEWTON_METRE, |m: &E| m.p.stall_torque())
+    ];
+    v.extend(crate::electric_parameters!(E, p));
+    v.extend([
+        // Calculated parameters
+        real_out!(E, "stall_torque", 200, NEWTON_METRE, |m: &E| m
+            .p
+            .stall_torque())
         .calculated()
         .describe("Load torque with the motor stalled at voltage_limit, N K_i V_max / R"),
-    real_out!(E, "resonance_frequency", 201, RADIAN_PER_SECOND, |m: &E| m
-        .p
-        .resonance_frequency())
-    .calculated()
-    .describe("Undamped transmission resonance sqrt(K_te (J_m N^2 + J_l) / (J_m N^2 J_l))"),
-];
+        real_out!(E, "resonance_frequency", 201, RADIAN_PER_SECOND, |m: &E| m
+            .p
+            .resonance_frequency())
+        .calculated()
+        .describe("Undamped transmission resonance sqrt(K_te (J_m N^2 + J_l) / (J_m N^2 J_l))"),
+    ]);
+    v
+});
 
 impl ElectricActuator {
     /// TOLERANCES scaled to the master's relative tolerance, if it gave one.
@@ -147,15 +116,14 @@ impl FmuModel for ElectricActuator {
     };
 
     fn variables() -> &'static [Variable<Self>] {
-        VARIABLES
+        &VARIABLES
     }
 
     fn documentation() -> Documentation {
         Documentation {
             body_html: include_str!("electric_actuator.html"),
             references: &[
-                "T. Boaventura, M. Focchi, M. Frigerio, J. Buchli, C. Semini, G. A. Medrano-Cerda, D. G. Caldwell, \
-                 \"On the role of load motion compensation in high-performance force control\", IEEE/RSJ IROS 2012 (seed 000).",
+                crate::models::hydraulic_actuator::SEED_000,
                 "E. Hairer, S. P. Nørsett, G. Wanner, Solving Ordinary Differential Equations I, Springer, 1993 (Dormand–Prince 5(4)).",
             ],
         }

@@ -1,6 +1,8 @@
 //! The HydraulicActuator FMU: declaration of its variables and the
 //! integration of `physics::hydraulic` over one communication step.
 
+use std::sync::LazyLock;
+
 use serde::{Deserialize, Serialize};
 
 use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Variable};
@@ -33,135 +35,77 @@ pub const TOLERANCES: Tolerances<6> = Tolerances {
 
 type H = HydraulicActuator;
 
-static VARIABLES: &[Variable<H>] = &[
-    // Inputs
-    real_var!(H, "valve_command", 0, ONE, u.valve_command)
-        .input(0.0)
-        .describe("Normalised servo-valve command u; clamped to [-1, 1]; positive extends the piston"),
-    real_var!(H, "external_force", 1, NEWTON, u.external_force)
-        .input(0.0)
-        .describe("External force on the load, positive in the extending direction"),
-    // Outputs
-    real_out!(H, "force", 10, NEWTON, |m: &H| m.p.force(&m.s))
-        .output()
-        .describe("Load-cell force F = A_a p_a - A_b p_b"),
-    real_out!(H, "position", 11, METRE, |m: &H| m.s[hydraulic::POSITION])
-        .output()
-        .display("mm")
-        .describe("Piston (load) position x; 0 = fully retracted"),
-    real_out!(H, "velocity", 12, METRE_PER_SECOND, |m: &H| m.s[hydraulic::VELOCITY])
+/// The paper the seed 000 FMUs follow.
+pub const SEED_000: &str = "T. Boaventura, M. Focchi, M. Frigerio, J. Buchli, C. Semini, G. A. Medrano-Cerda, \
+     D. G. Caldwell, \"On the role of load motion compensation in high-performance force control\", \
+     IEEE/RSJ IROS 2012 (seed 000).";
+
+static VARIABLES: LazyLock<Vec<Variable<H>>> = LazyLock::new(|| {
+    let mut v = vec![
+        // Inputs
+        real_var!(H, "valve_command", 0, ONE, u.valve_command)
+            .input(0.0)
+            .describe(
+                "Normalised servo-valve command u; clamped to [-1, 1]; positive extends the piston",
+            ),
+        real_var!(H, "external_force", 1, NEWTON, u.external_force)
+            .input(0.0)
+            .describe("External force on the load, positive in the extending direction"),
+        // Outputs
+        real_out!(H, "force", 10, NEWTON, |m: &H| m.p.force(&m.s))
+            .output()
+            .describe("Load-cell force F = A_a p_a - A_b p_b"),
+        real_out!(H, "position", 11, METRE, |m: &H| m.s[hydraulic::POSITION])
+            .output()
+            .display("mm")
+            .describe("Piston (load) position x; 0 = fully retracted"),
+        real_out!(H, "velocity", 12, METRE_PER_SECOND, |m: &H| m.s
+            [hydraulic::VELOCITY])
         .output()
         .describe("Piston (load) velocity v"),
-    real_out!(H, "pressure_a", 13, PASCAL, |m: &H| m.s[hydraulic::PRESSURE_A])
+        real_out!(H, "pressure_a", 13, PASCAL, |m: &H| m.s
+            [hydraulic::PRESSURE_A])
         .output()
         .display("bar")
         .describe("Pressure in chamber A (piston side), gauge"),
-    real_out!(H, "pressure_b", 14, PASCAL, |m: &H| m.s[hydraulic::PRESSURE_B])
+        real_out!(H, "pressure_b", 14, PASCAL, |m: &H| m.s
+            [hydraulic::PRESSURE_B])
         .output()
         .display("bar")
         .describe("Pressure in chamber B (rod side), gauge"),
-    real_out!(H, "spool_position", 15, ONE, |m: &H| m.s[hydraulic::SPOOL])
+        real_out!(H, "spool_position", 15, ONE, |m: &H| m.s[hydraulic::SPOOL])
+            .output()
+            .describe("Normalised spool position x_s in [-1, 1]"),
+        real_out!(H, "hydraulic_stiffness", 16, NEWTON_PER_METRE, |m: &H| m
+            .p
+            .hydraulic_stiffness(m.s[hydraulic::POSITION]))
         .output()
-        .describe("Normalised spool position x_s in [-1, 1]"),
-    real_out!(H, "hydraulic_stiffness", 16, NEWTON_PER_METRE, |m: &H| m
-        .p
-        .hydraulic_stiffness(m.s[hydraulic::POSITION]))
-    .output()
-    .display("N/mm")
-    .describe("Hydraulic stiffness K_th A_e = beta A_a^2 (1/V_a + alpha^2/V_b), seed 000 H(12,14)"),
-    // Parameters
-    real_var!(H, "piston_diameter", 100, METRE, p.piston_diameter)
-        .parameter(0.016)
-        .display("mm")
-        .range(Some(0.0), None)
-        .describe("Piston diameter d_p; A_a = pi d_p^2 / 4"),
-    real_var!(H, "rod_diameter", 101, METRE, p.rod_diameter)
-        .parameter(0.010)
-        .display("mm")
-        .range(Some(0.0), None)
-        .describe("Rod diameter d_r < d_p; A_b = pi (d_p^2 - d_r^2) / 4"),
-    real_var!(H, "stroke", 102, METRE, p.stroke)
-        .parameter(0.08)
-        .display("mm")
-        .range(Some(0.0), None)
-        .describe("Cylinder stroke L; end stops at x = 0 and x = L"),
-    real_var!(H, "dead_volume_a", 103, CUBIC_METRE, p.dead_volume_a)
-        .parameter(1.0e-6)
-        .display("cm3")
-        .range(Some(0.0), None)
-        .describe("Oil volume of chamber A at x = 0 (pipes and manifold)"),
-    real_var!(H, "dead_volume_b", 104, CUBIC_METRE, p.dead_volume_b)
-        .parameter(1.0e-6)
-        .display("cm3")
-        .range(Some(0.0), None)
-        .describe("Oil volume of chamber B at x = L (pipes and manifold)"),
-    real_var!(H, "bulk_modulus", 105, PASCAL, p.bulk_modulus)
-        .parameter(1.3e9)
-        .display("bar")
-        .range(Some(0.0), None)
-        .describe("Effective bulk modulus beta of the oil"),
-    real_var!(H, "supply_pressure", 106, PASCAL, p.supply_pressure)
-        .parameter(16e6)
-        .display("bar")
-        .describe("Supply pressure p_s, gauge"),
-    real_var!(H, "tank_pressure", 107, PASCAL, p.tank_pressure)
-        .parameter(0.0)
-        .display("bar")
-        .range(Some(-1e5), None)
-        .describe("Tank (return) pressure p_t, gauge"),
-    real_var!(H, "nominal_flow", 108, CUBIC_METRE_PER_SECOND, p.nominal_flow)
-        .parameter(4.1667e-5)
-        .display("l/min")
-        .range(Some(0.0), None)
-        .describe("Rated flow Q_n of one metering edge at nominal_pressure_drop (Moog E024: 2.5 l/min)"),
-    real_var!(H, "nominal_pressure_drop", 109, PASCAL, p.nominal_pressure_drop)
-        .parameter(3.5e6)
-        .display("bar")
-        .range(Some(0.0), None)
-        .describe("Pressure drop per metering edge at which nominal_flow is rated"),
-    real_var!(H, "valve_natural_frequency", 110, RADIAN_PER_SECOND, p.valve_natural_frequency)
-        .parameter(1600.0)
-        .range(Some(0.0), None)
-        .describe("Spool natural frequency w_v (seed 000: 1600 rad/s)"),
-    real_var!(H, "valve_damping", 111, ONE, p.valve_damping)
-        .parameter(0.5)
-        .range(Some(0.0), None)
-        .describe("Spool damping ratio D_v (seed 000: 0.5)"),
-    real_var!(H, "load_mass", 112, KILOGRAM, p.load_mass)
-        .parameter(50.0)
-        .range(Some(0.0), None)
-        .describe("Load mass M including the piston (seed 000 Fig. 5: 50 kg)"),
-    real_var!(H, "load_damping", 113, NEWTON_SECOND_PER_METRE, p.load_damping)
-        .parameter(700.0)
-        .range(Some(0.0), None)
-        .describe("Viscous load and seal friction B (seed 000 Fig. 5: 700 N.s/m)"),
-    real_var!(H, "load_stiffness", 114, NEWTON_PER_METRE, p.load_stiffness)
-        .parameter(0.0)
-        .range(Some(0.0), None)
-        .describe("Spring from the load to ground K_l, relaxed at position_start"),
-    real_var!(H, "position_start", 115, METRE, p.position_start)
-        .parameter(0.04)
-        .display("mm")
-        .describe("Initial piston position, within [0, stroke]"),
-    real_var!(H, "pressure_b_start", 116, PASCAL, p.pressure_b_start)
-        .parameter(8e6)
-        .display("bar")
-        .describe("Initial pressure in chamber B; chamber A starts at alpha * pressure_b_start so F(0) = 0"),
-    // Calculated parameters
-    real_out!(H, "pressure_a_start", 200, PASCAL, |m: &H| m.p.pressure_a_start())
+        .display("N/mm")
+        .describe(
+            "Hydraulic stiffness K_th A_e = beta A_a^2 (1/V_a + alpha^2/V_b), seed 000 H(12,14)",
+        ),
+    ];
+    v.extend(crate::hydraulic_parameters!(H, p));
+    v.extend([
+        // Calculated parameters
+        real_out!(H, "pressure_a_start", 200, PASCAL, |m: &H| m
+            .p
+            .pressure_a_start())
         .calculated()
         .display("bar")
         .describe("Initial pressure in chamber A, alpha * pressure_b_start"),
-    real_out!(H, "piston_area", 201, SQUARE_METRE, |m: &H| m.p.area_a())
-        .calculated()
-        .describe("Piston area A_a"),
-    real_out!(H, "annulus_area", 202, SQUARE_METRE, |m: &H| m.p.area_b())
-        .calculated()
-        .describe("Annulus area A_b"),
-    real_out!(H, "area_ratio", 203, ONE, |m: &H| m.p.alpha())
-        .calculated()
-        .describe("alpha = A_b / A_a"),
-];
+        real_out!(H, "piston_area", 201, SQUARE_METRE, |m: &H| m.p.area_a())
+            .calculated()
+            .describe("Piston area A_a"),
+        real_out!(H, "annulus_area", 202, SQUARE_METRE, |m: &H| m.p.area_b())
+            .calculated()
+            .describe("Annulus area A_b"),
+        real_out!(H, "area_ratio", 203, ONE, |m: &H| m.p.alpha())
+            .calculated()
+            .describe("alpha = A_b / A_a"),
+    ]);
+    v
+});
 
 impl HydraulicActuator {
     /// TOLERANCES scaled to the master's relative tolerance, if it gave one.
@@ -190,15 +134,14 @@ impl FmuModel for HydraulicActuator {
     };
 
     fn variables() -> &'static [Variable<Self>] {
-        VARIABLES
+        &VARIABLES
     }
 
     fn documentation() -> Documentation {
         Documentation {
             body_html: include_str!("hydraulic_actuator.html"),
             references: &[
-                "T. Boaventura, M. Focchi, M. Frigerio, J. Buchli, C. Semini, G. A. Medrano-Cerda, D. G. Caldwell, \
-                 \"On the role of load motion compensation in high-performance force control\", IEEE/RSJ IROS 2012 (seed 000).",
+                SEED_000,
                 "H. E. Merritt, Hydraulic Control Systems, Wiley, 1967.",
                 "E. Hairer, S. P. Nørsett, G. Wanner, Solving Ordinary Differential Equations I, Springer, 1993 (Dormand–Prince 5(4)).",
             ],

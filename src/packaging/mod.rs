@@ -1,7 +1,12 @@
 //! Writing `<Name>.fmu` archives: modelDescription.xml, the shared library
-//! and documentation/index.html, all generated from the model declaration.
+//! and documentation/index.html, all generated from the model declaration;
+//! and `<System>.ssp` files of closed loops ([`systems`]).
 
 mod docs;
+mod ssd_build;
+mod ssd_schema;
+pub mod ssp;
+pub mod systems;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -10,7 +15,10 @@ use anyhow::{Context, Result};
 
 use crate::fmi2::FmuModel;
 use crate::models::ElectricActuator;
+use crate::models::ElectricTorqueController;
 use crate::models::HydraulicActuator;
+use crate::models::HydraulicForceController;
+use crate::models::ReferenceSignal;
 use crate::models::SeaImpedanceController;
 use crate::models::SeaPlant;
 
@@ -36,8 +44,11 @@ pub fn all_fmus() -> Vec<FmuEntry> {
     vec![
         entry::<HydraulicActuator>(),
         entry::<ElectricActuator>(),
+        entry::<HydraulicForceController>(),
+        entry::<ElectricTorqueController>(),
         entry::<SeaPlant>(),
         entry::<SeaImpedanceController>(),
+        entry::<ReferenceSignal>(),
     ]
 }
 

@@ -1,0 +1,160 @@
+//! A PID with load motion compensation as the seed 000 controllers run it:
+//! gains given or auto-tuned at initialisation (`pid_tuning`), one sample
+//! per communication step, output saturated with anti-windup.
+
+use serde::{Deserialize, Serialize};
+
+use super::pid::{Pid, PidGains};
+use super::pid_tuning::{tune_sampled, Criterion};
+use crate::analysis::sampled::SampledPlant;
+
+/// Settings a user gives and what the tuning chose.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct TunedPid {
+    pub auto_tune: bool,
+    /// Gains used when `auto_tune` is off.
+    pub manual: PidGains,
+    /// c: 1 = nominal compensation, 0 = off.
+    pub compensation_gain: f64,
+    /// The controller period the gains are tuned for [s].
+    pub sample_period: f64,
+    /// Gains in use, and the tuned loop's linear figures.
+    pub gains: PidGains,
+    pub phase_margin_deg: f64,
+    pub gain_margin: f64,
+    pub crossover: f64,
+    pub settling_time: f64,
+    pub pid: Pid,
+}
+
+impl TunedPid {
+    /// Choose the gains (tuning on `plant` when auto_tune) and reset the PID.
+    pub fn initialize(
+        &mut self,
+        limits: (f64, f64),
+        plant: impl FnOnce() -> Option<SampledPlant>,
+    ) -> Result<(), String> {
+        if self.auto_tune {
+            let sp = plant().ok_or("the controller's plant model cannot be linearised")?;
+            let t = tune_sampled(sp, &Criterion::default())
+                .map_err(|e| format!("auto-tuning failed: {e}"))?;
+            self.gains = t.gains;
+            self.phase_margin_deg = t.margins.phase_margin_deg;
+            self.gain_margin = t.margins.gain_margin;
+            self.crossover = t.margins.gain_crossover;
+            self.settling_time = t.settling_time;
+        } else {
+            self.gains = self.manual;
+            self.phase_margin_deg = f64::NAN;
+            self.gain_margin = f64::NAN;
+            self.crossover = f64::NAN;
+            self.settling_time = f64::NAN;
+        }
+        self.pid = Pid::new(self.gains, limits);
+        Ok(())
+    }
+
+    /// One controller sample: error e, compensation feedforward, step h.
+    pub fn update(&mut self, error: f64, compensation: f64, h: f64) -> f64 {
+        self.pid.update(error, compensation, h)
+    }
+
+    pub fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
+        if !(self.sample_period > 0.0 && self.sample_period <= 0.1) {
+            return Err((
+                "sample_period",
+                self.sample_period,
+                "must lie in (0, 0.1] s",
+            ));
+        }
+        if !(self.compensation_gain.is_finite() && (0.0..=10.0).contains(&self.compensation_gain)) {
+            return Err((
+                "compensation_gain",
+                self.compensation_gain,
+                "must lie in [0, 10]",
+            ));
+        }
+        let g = self.manual;
+        for (name, v) in [
+            ("proportional_gain", g.kp),
+            ("integral_gain", g.ki),
+            ("derivative_gain", g.kd),
+            ("derivative_filter_time", g.tf),
+        ] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err((name, v, "must not be negative"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The variables every tuned-PID controller declares: settings (value
+/// references 300-306) and what was used (400-407), with the gains' units.
+/// `tuned_pid_variables!(Model, path.to.tuned_pid, KP_UNIT, KI_UNIT, KD_UNIT)`.
+#[macro_export]
+macro_rules! tuned_pid_variables {
+    ($m:ty, $($t:ident).+, $kp:expr, $ki:expr, $kd:expr) => {
+        [
+            $crate::real_var!($m, "compensation_gain", 300, $crate::units::ONE, $($t).+ . compensation_gain)
+                .parameter(1.0)
+                .range(Some(0.0), Some(10.0))
+                .describe("Load motion compensation gain c: 1 = nominal, 0 = off, 0.8 = 20 % under-, 1.2 = 20 % over-compensated"),
+            $crate::fmi2::Variable::<$m>::boolean(
+                "auto_tune",
+                301,
+                |m: &$m| m.$($t).+ .auto_tune,
+                Some(|m: &mut $m, v: bool| m.$($t).+ .auto_tune = v),
+            )
+            .parameter_bool(true)
+            .describe("Tune the PID at initialisation: fastest non-oscillatory response with PM >= 60 deg on the controller's linearised plant"),
+            $crate::real_var!($m, "proportional_gain", 302, $kp, $($t).+ .manual.kp)
+                .parameter(0.0)
+                .range(Some(0.0), None)
+                .describe("K_p when auto_tune is off"),
+            $crate::real_var!($m, "integral_gain", 303, $ki, $($t).+ .manual.ki)
+                .parameter(0.0)
+                .range(Some(0.0), None)
+                .describe("K_i when auto_tune is off"),
+            $crate::real_var!($m, "derivative_gain", 304, $kd, $($t).+ .manual.kd)
+                .parameter(0.0)
+                .range(Some(0.0), None)
+                .describe("K_d when auto_tune is off"),
+            $crate::real_var!($m, "derivative_filter_time", 305, $crate::units::SECOND, $($t).+ .manual.tf)
+                .parameter(0.0)
+                .range(Some(0.0), None)
+                .describe("Time constant T_f of the derivative filter when auto_tune is off"),
+            $crate::real_var!($m, "sample_period", 306, $crate::units::SECOND, $($t).+ .sample_period)
+                .parameter(1e-4)
+                .display("ms")
+                .range(Some(0.0), Some(0.1))
+                .describe("Controller period the gains are tuned for; use the master's communication step"),
+            $crate::real_out!($m, "proportional_gain_used", 400, $kp, |m: &$m| m.$($t).+ .gains.kp)
+                .calculated()
+                .describe("K_p in use"),
+            $crate::real_out!($m, "integral_gain_used", 401, $ki, |m: &$m| m.$($t).+ .gains.ki)
+                .calculated()
+                .describe("K_i in use"),
+            $crate::real_out!($m, "derivative_gain_used", 402, $kd, |m: &$m| m.$($t).+ .gains.kd)
+                .calculated()
+                .describe("K_d in use"),
+            $crate::real_out!($m, "derivative_filter_time_used", 403, $crate::units::SECOND, |m: &$m| m.$($t).+ .gains.tf)
+                .calculated()
+                .describe("T_f in use"),
+            $crate::real_out!($m, "phase_margin", 404, $crate::units::RADIAN, |m: &$m| m.$($t).+ .phase_margin_deg.to_radians())
+                .calculated()
+                .display("deg")
+                .describe("Phase margin of the tuned sampled loop on the controller's model (NaN when auto_tune is off)"),
+            $crate::real_out!($m, "gain_margin", 405, $crate::units::ONE, |m: &$m| m.$($t).+ .gain_margin)
+                .calculated()
+                .describe("Gain margin 1/|L| at the phase crossover of the tuned loop (inf if none, NaN when auto_tune is off)"),
+            $crate::real_out!($m, "crossover_frequency", 406, $crate::units::RADIAN_PER_SECOND, |m: &$m| m.$($t).+ .crossover)
+                .calculated()
+                .describe("Gain crossover of the tuned loop"),
+            $crate::real_out!($m, "predicted_settling_time", 407, $crate::units::SECOND, |m: &$m| m.$($t).+ .settling_time)
+                .calculated()
+                .display("ms")
+                .describe("2 % settling time of the tuned linear loop's step response"),
+        ]
+    };
+}

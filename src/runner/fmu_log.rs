@@ -1,0 +1,53 @@
+//! FMU log messages. The importer forwards every fmi2CallbackLogger call to
+//! the `log` crate with the instance name as target; errors are kept per
+//! instance so a failed call can say what the FMU said, warnings are shown.
+
+use std::sync::Mutex;
+
+struct Capture(Mutex<Vec<(String, String)>>);
+
+static CAPTURE: Capture = Capture(Mutex::new(Vec::new()));
+
+/// The importer's callback logs with this module path; its own diagnostics
+/// (extraction, library loading) use others and are not FMU messages.
+const FMU_CALLBACK: &str = "logger";
+
+impl log::Log for Capture {
+    fn enabled(&self, _: &log::Metadata) -> bool {
+        true
+    }
+
+    fn log(&self, record: &log::Record) {
+        if record.module_path() != Some(FMU_CALLBACK) {
+            return;
+        }
+        let (instance, message) = (record.target().to_string(), record.args().to_string());
+        match record.level() {
+            log::Level::Error => {
+                if let Ok(mut v) = self.0.lock() {
+                    v.push((instance, message));
+                }
+            }
+            log::Level::Warn => eprintln!("warning: {instance}: {message}"),
+            _ => {}
+        }
+    }
+
+    fn flush(&self) {}
+}
+
+pub fn install() {
+    // Fails only if a logger is already set (a second run in one process).
+    let _ = log::set_logger(&CAPTURE);
+    log::set_max_level(log::LevelFilter::Warn);
+}
+
+/// The error messages `instance` logged since the last call, oldest first.
+pub fn take(instance: &str) -> Vec<String> {
+    let Ok(mut v) = CAPTURE.0.lock() else {
+        return Vec::new();
+    };
+    let (mine, rest): (Vec<_>, Vec<_>) = v.drain(..).partition(|(i, _)| i == instance);
+    *v = rest;
+    mine.into_iter().map(|(_, m)| m).collect()
+}

@@ -1,0 +1,243 @@
+//! What the runner needs from an FMU's modelDescription.xml: variables with
+//! their type, causality, unit and enumeration items, and the default
+//! experiment. Read with quick-xml here because the importer's schema
+//! leaves out Real units and enumeration items.
+
+use anyhow::{Context, Result};
+use serde::Deserialize;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+    Enumeration,
+}
+
+#[derive(Debug, Clone)]
+pub struct VarInfo {
+    pub name: String,
+    pub vr: u32,
+    /// FMI 2.0 causality text: parameter, input, output, ...
+    pub causality: String,
+    pub variability: String,
+    pub ty: VarType,
+    /// Real unit, from the variable or its declared type.
+    pub unit: Option<String>,
+    /// Enumeration items (name, value).
+    pub items: Vec<(String, i32)>,
+}
+
+impl VarInfo {
+    /// "a Real output [rad]", for messages.
+    pub fn describe(&self) -> String {
+        let unit = self
+            .unit
+            .as_ref()
+            .map(|u| format!(" [{u}]"))
+            .unwrap_or_default();
+        let ty = format!("{:?}", self.ty);
+        let article = if ty.starts_with(['E', 'I']) {
+            "an"
+        } else {
+            "a"
+        };
+        format!("{article} {ty} {}{unit}", self.causality)
+    }
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Experiment {
+    pub start: Option<f64>,
+    pub stop: Option<f64>,
+    pub step: Option<f64>,
+}
+
+#[derive(Debug, Clone)]
+pub struct ModelInfo {
+    pub model_name: String,
+    pub vars: Vec<VarInfo>,
+    pub experiment: Experiment,
+}
+
+impl ModelInfo {
+    pub fn var(&self, name: &str) -> Option<&VarInfo> {
+        self.vars.iter().find(|v| v.name == name)
+    }
+
+    pub fn parse(xml: &str) -> Result<Self> {
+        let md: Md = quick_xml::de::from_str(xml).context("cannot read modelDescription.xml")?;
+        let types = md
+            .type_definitions
+            .map(|t| t.simple_type)
+            .unwrap_or_default();
+        let simple = |name: &Option<String>| {
+            name.as_ref()
+                .and_then(|n| types.iter().find(|t| &t.name == n))
+        };
+        let vars = md
+            .model_variables
+            .scalar_variable
+            .into_iter()
+            .map(|sv| {
+                let (ty, unit, items) = if let Some(r) = &sv.real {
+                    let unit = r.unit.clone().or_else(|| {
+                        simple(&r.declared_type).and_then(|t| t.real.as_ref()?.unit.clone())
+                    });
+                    (VarType::Real, unit, Vec::new())
+                } else if let Some(e) = &sv.enumeration {
+                    let items = simple(&e.declared_type)
+                        .and_then(|t| t.enumeration.as_ref())
+                        .map(|e| e.item.iter().map(|i| (i.name.clone(), i.value)).collect())
+                        .unwrap_or_default();
+                    (VarType::Enumeration, None, items)
+                } else if sv.integer.is_some() {
+                    (VarType::Integer, None, Vec::new())
+                } else if sv.boolean.is_some() {
+                    (VarType::Boolean, None, Vec::new())
+                } else {
+                    (VarType::String, None, Vec::new())
+                };
+                VarInfo {
+                    name: sv.name,
+                    vr: sv.value_reference,
+                    causality: sv.causality.unwrap_or_else(|| "local".into()),
+                    variability: sv.variability.unwrap_or_else(|| "continuous".into()),
+                    ty,
+                    unit: unit.filter(|u| !u.is_empty()),
+                    items,
+                }
+            })
+            .collect();
+        let experiment = md
+            .default_experiment
+            .map(|e| Experiment {
+                start: e.start_time,
+                stop: e.stop_time,
+                step: e.step_size,
+            })
+            .unwrap_or_default();
+        Ok(ModelInfo {
+            model_name: md.model_name,
+            vars,
+            experiment,
+        })
+    }
+}
+
+#[derive(Deserialize)]
+struct Md {
+    #[serde(rename = "@modelName")]
+    model_name: String,
+    #[serde(rename = "TypeDefinitions")]
+    type_definitions: Option<TypeDefinitions>,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: Option<DefaultExperiment>,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariables,
+}
+
+#[derive(Deserialize)]
+struct TypeDefinitions {
+    #[serde(rename = "SimpleType", default)]
+    simple_type: Vec<SimpleType>,
+}
+
+#[derive(Deserialize)]
+struct SimpleType {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "Real")]
+    real: Option<RealAttrs>,
+    #[serde(rename = "Enumeration")]
+    enumeration: Option<Items>,
+}
+
+#[derive(Deserialize)]
+struct Items {
+    #[serde(rename = "Item", default)]
+    item: Vec<Item>,
+}
+
+#[derive(Deserialize)]
+struct Item {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@value")]
+    value: i32,
+}
+
+#[derive(Deserialize)]
+struct DefaultExperiment {
+    #[serde(rename = "@startTime")]
+    start_time: Option<f64>,
+    #[serde(rename = "@stopTime")]
+    stop_time: Option<f64>,
+    #[serde(rename = "@stepSize")]
+    step_size: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct ModelVariables {
+    #[serde(rename = "ScalarVariable", default)]
+    scalar_variable: Vec<ScalarVariable>,
+}
+
+#[derive(Deserialize)]
+struct ScalarVariable {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@causality")]
+    causality: Option<String>,
+    #[serde(rename = "@variability")]
+    variability: Option<String>,
+    #[serde(rename = "Real")]
+    real: Option<RealAttrs>,
+    #[serde(rename = "Integer")]
+    integer: Option<Ignored>,
+    #[serde(rename = "Boolean")]
+    boolean: Option<Ignored>,
+    #[serde(rename = "Enumeration")]
+    enumeration: Option<EnumAttrs>,
+}
+
+#[derive(Deserialize)]
+struct RealAttrs {
+    #[serde(rename = "@declaredType")]
+    declared_type: Option<String>,
+    #[serde(rename = "@unit")]
+    unit: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct EnumAttrs {
+    #[serde(rename = "@declaredType")]
+    declared_type: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct Ignored {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_units_through_declared_types_and_enumeration_items() {
+        let xml = actuator_fmus::model_description::model_description_xml::<
+            actuator_fmus::models::ReferenceSignal,
+        >();
+        let md = ModelInfo::parse(&xml).unwrap();
+        assert_eq!(md.model_name, "ReferenceSignal");
+        let shape = md.var("shape").unwrap();
+        assert_eq!(shape.ty, VarType::Enumeration);
+        assert_eq!(shape.items[4], ("impulse".to_string(), 5));
+        assert_eq!(md.var("start_time").unwrap().unit.as_deref(), Some("s"));
+        assert_eq!(md.var("signal").unwrap().unit, None);
+        assert_eq!(md.var("signal").unwrap().causality, "output");
+        assert_eq!(md.experiment.step, Some(1e-4));
+    }
+}

@@ -1,0 +1,168 @@
+//! One FMU instance of a co-simulation, loaded with the `fmi` crate's
+//! importer. Every call that fails becomes an error naming the instance,
+//! its model, the FMI function, the time, and what the FMU logged.
+
+use std::rc::Rc;
+
+use anyhow::{anyhow, bail, Context, Result};
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi2::{Fmi2Error, Fmi2Res};
+use fmi::traits::FmiImport;
+
+use super::fmu_log;
+use super::model_info::{ModelInfo, VarInfo, VarType};
+use super::values::{self, Value};
+
+/// An imported FMU archive; instances of one FMU share it.
+pub struct Fmu {
+    pub import: Fmi2Import,
+    pub info: ModelInfo,
+}
+
+impl Fmu {
+    /// Import an FMU from its bytes; `origin` names it in errors.
+    pub fn load(bytes: Vec<u8>, origin: &str) -> Result<Rc<Fmu>> {
+        let import: Fmi2Import = fmi::import::new(std::io::Cursor::new(bytes))
+            .map_err(|e| anyhow!("cannot import {origin}: {e}"))?;
+        let path = import.archive_path().join("modelDescription.xml");
+        let xml = std::fs::read_to_string(&path)
+            .with_context(|| format!("{origin}: cannot read modelDescription.xml"))?;
+        let info = ModelInfo::parse(&xml).with_context(|| origin.to_string())?;
+        if import.model_description().co_simulation.is_none() {
+            bail!("{origin} does not support FMI 2.0 Co-Simulation");
+        }
+        Ok(Rc::new(Fmu { import, info }))
+    }
+}
+
+pub struct Slave {
+    pub name: String,
+    // Declared before `fmu` so the instance is freed before the archive's
+    // extracted files go.
+    inst: InstanceCS,
+    pub fmu: Rc<Fmu>,
+}
+
+impl Slave {
+    pub fn new(name: &str, fmu: Rc<Fmu>) -> Result<Slave> {
+        let inst = fmu.import.instantiate_cs(name, false, false).map_err(|e| {
+            anyhow!(
+                "{name} ({}): fmi2Instantiate failed: {e}{}",
+                fmu.info.model_name,
+                said(name)
+            )
+        })?;
+        Ok(Slave {
+            name: name.to_string(),
+            inst,
+            fmu,
+        })
+    }
+
+    pub fn info(&self) -> &ModelInfo {
+        &self.fmu.info
+    }
+
+    /// "ctrl (SeaImpedanceController)".
+    pub fn label(&self) -> String {
+        format!("{} ({})", self.name, self.fmu.info.model_name)
+    }
+
+    /// The variable `name`, or an error that suggests a close name.
+    pub fn var(&self, name: &str) -> Result<&VarInfo> {
+        self.info().var(name).ok_or_else(|| {
+            let hint = values::suggestion(name, self.info().vars.iter().map(|v| v.name.as_str()))
+                .map(|s| format!(" (did you mean {s}?)"))
+                .unwrap_or_default();
+            anyhow!("{} has no variable {name:?}{hint}", self.label())
+        })
+    }
+
+    fn check(&self, function: &str, time: f64, r: Result<Fmi2Res, Fmi2Error>) -> Result<()> {
+        match r {
+            Ok(Fmi2Res::OK | Fmi2Res::Warning) => Ok(()),
+            Ok(Fmi2Res::Pending) => bail!(
+                "{}: {function} at t = {time} s returned Pending (asynchronous steps are not supported)",
+                self.label()
+            ),
+            Err(e) => bail!(
+                "{}: {function} at t = {time} s failed ({e}){}",
+                self.label(),
+                said(&self.name)
+            ),
+        }
+    }
+
+    pub fn setup(&mut self, start: f64, stop: f64) -> Result<()> {
+        let r = self.inst.setup_experiment(None, start, Some(stop));
+        self.check("fmi2SetupExperiment", start, r)?;
+        let r = self.inst.enter_initialization_mode();
+        self.check("fmi2EnterInitializationMode", start, r)
+    }
+
+    pub fn exit_initialization(&mut self, time: f64) -> Result<()> {
+        let r = self.inst.exit_initialization_mode();
+        self.check("fmi2ExitInitializationMode", time, r)
+    }
+
+    pub fn do_step(&mut self, time: f64, step: f64) -> Result<()> {
+        let r = self.inst.do_step(time, step, true);
+        self.check("fmi2DoStep", time, r)
+    }
+
+    pub fn terminate(&mut self, time: f64) -> Result<()> {
+        let r = self.inst.terminate();
+        self.check("fmi2Terminate", time, r)
+    }
+
+    pub fn set(&mut self, var: &VarInfo, value: Value, time: f64) -> Result<()> {
+        let vr = [var.vr];
+        let (function, r) = match value {
+            Value::Real(v) => ("fmi2SetReal", self.inst.set_real(&vr, &[v])),
+            Value::Integer(v) => ("fmi2SetInteger", self.inst.set_integer(&vr, &[v])),
+            Value::Boolean(v) => ("fmi2SetBoolean", self.inst.set_boolean(&vr, &[v as i32])),
+        };
+        self.check(function, time, r)
+            .with_context(|| format!("setting {}.{}", self.name, var.name))
+    }
+
+    pub fn get(&mut self, var: &VarInfo, time: f64) -> Result<Value> {
+        let vr = [var.vr];
+        match var.ty {
+            VarType::Real => {
+                let mut v = [0.0];
+                let r = self.inst.get_real(&vr, &mut v);
+                self.check("fmi2GetReal", time, r)?;
+                Ok(Value::Real(v[0]))
+            }
+            VarType::Integer | VarType::Enumeration => {
+                let mut v = [0];
+                let r = self.inst.get_integer(&vr, &mut v);
+                self.check("fmi2GetInteger", time, r)?;
+                Ok(Value::Integer(v[0]))
+            }
+            VarType::Boolean => {
+                let mut v = [0];
+                let r = self.inst.get_boolean(&vr, &mut v);
+                self.check("fmi2GetBoolean", time, r)?;
+                Ok(Value::Boolean(v[0] != 0))
+            }
+            VarType::String => bail!(
+                "{}.{}: String variables are not supported",
+                self.name,
+                var.name
+            ),
+        }
+    }
+}
+
+/// ": <what the FMU logged>", or nothing if it logged nothing.
+fn said(instance: &str) -> String {
+    let messages = fmu_log::take(instance);
+    if messages.is_empty() {
+        String::new()
+    } else {
+        format!(": {}", messages.join("; "))
+    }
+}
