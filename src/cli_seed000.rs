@@ -13,6 +13,7 @@ use clap::{Args, ValueEnum};
 use actuator_fmus::analysis::electric_linear::{self, Compensation, Placement};
 use actuator_fmus::analysis::hydraulic_linear::{linearise, OperatingPoint};
 use actuator_fmus::analysis::sampled::SampledPlant;
+use actuator_fmus::control::load_compensation;
 use actuator_fmus::control::pid_tuning::{tune_sampled, Criterion, Tuning};
 use actuator_fmus::fmi2::instance::Simulation;
 use actuator_fmus::models::{ElectricActuator, HydraulicActuator};
@@ -61,40 +62,33 @@ pub struct Fig8Args {
 /// controller runs it (H(10)/H(11) computed from the velocity sampled at the
 /// step, applied one step later, through the valve or motor dynamics).
 fn loops(plant: Plant, h: f64) -> Result<(&'static str, Vec<(&'static str, SampledPlant)>)> {
-    let (title, unc, ideal, out, fb, k_fb) = match plant {
+    let (title, ideal, unc, sampled) = match plant {
         Plant::Hydraulic => {
             let p = Simulation::<HydraulicActuator>::with_start_values().model.p;
             let lin = linearise(&p, &OperatingPoint::at_start(&p, 1.0));
             (
                 "hydraulic F/u at the E2 start point (valve opening P->A)",
-                lin.force_per_command(0.0),
                 lin.force_per_command(1.0),
-                lin.force_per_command(0.0),
-                lin.velocity_per_command(0.0),
-                lin.a_e / lin.k_qe,
+                load_compensation::hydraulic_loop(&p, 0.0, h)?,
+                load_compensation::hydraulic_loop(&p, 1.0, h)?,
             )
         }
         Plant::Electric => {
             let p = Simulation::<ElectricActuator>::with_start_values().model.p;
             (
                 "electric T_l/V (compensation: velocity term of H(11), the controller's default)",
-                electric_linear::torque_per_voltage(&p, Compensation::NONE),
                 electric_linear::torque_per_voltage(&p, Compensation::velocity_only(1.0)),
-                electric_linear::torque_per_voltage(&p, Compensation::NONE),
-                electric_linear::load_velocity_per_voltage(&p, Compensation::NONE),
-                electric_linear::compensation_gains(&p).0,
+                load_compensation::electric_loop(&p, 0.0, h)?,
+                load_compensation::electric_loop(&p, 1.0, h)?,
             )
         }
     };
     Ok((
         title,
         vec![
-            ("uncompensated", SampledPlant::new(&unc, h)?),
+            ("uncompensated", unc),
             ("comp. ideal", SampledPlant::new(&ideal, h)?),
-            (
-                "comp. sampled",
-                SampledPlant::with_delayed_feedback(&out, &fb, k_fb, h)?,
-            ),
+            ("comp. sampled", sampled),
         ],
     ))
 }
