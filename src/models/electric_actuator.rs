@@ -92,15 +92,7 @@ static VARIABLES: LazyLock<Vec<Variable<E>>> = LazyLock::new(|| {
 impl ElectricActuator {
     /// TOLERANCES scaled to the master's relative tolerance, if it gave one.
     fn tolerances(&self) -> Tolerances<4> {
-        if self.rtol == 0.0 {
-            return TOLERANCES;
-        }
-        let scale = self.rtol / DEFAULT_RTOL;
-        Tolerances {
-            rtol: self.rtol,
-            atol: TOLERANCES.atol.map(|a| a * scale),
-            ..TOLERANCES
-        }
+        TOLERANCES.with_relative(self.rtol)
     }
 }
 

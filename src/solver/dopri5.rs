@@ -23,6 +23,22 @@ pub struct Tolerances<const N: usize> {
     pub max_steps: usize,
 }
 
+impl<const N: usize> Tolerances<N> {
+    /// These tolerances moved to relative tolerance `rtol` (0 = unchanged),
+    /// absolute tolerances scaled in proportion.
+    pub fn with_relative(self, rtol: f64) -> Self {
+        if rtol == 0.0 {
+            return self;
+        }
+        let scale = rtol / self.rtol;
+        Tolerances {
+            rtol,
+            atol: self.atol.map(|a| a * scale),
+            ..self
+        }
+    }
+}
+
 /// Step-size state carried between calls.
 #[derive(Debug, Clone, Copy, Default, Serialize, Deserialize, PartialEq)]
 pub struct StepControl {
