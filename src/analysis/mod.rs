@@ -30,6 +30,7 @@ pub mod hydraulic_linear;
 pub mod poly;
 pub mod sampled;
 pub mod sea_loop;
+pub mod spring_mass;
 pub mod step;
 pub mod tf;
 
