@@ -4,9 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh
-mkdir -p report
-.venv/bin/python scripts/experiments/e1_stiffness.py dist/HydraulicActuator.fmu report
-.venv/bin/python scripts/experiments/sea_figures.py target/release/actuator-fmus report
-.venv/bin/python scripts/experiments/sea_cosim_figures.py dist report
-.venv/bin/python scripts/experiments/seed000_figures.py target/release/actuator-fmus dist report
-echo "main: FMUs in dist/, results in report/"
+# E1-E8 into report/, their criterion lines teed into report/criteria.txt;
+# the last step is scripts/experiments/report.py, which writes report/index.html.
+scripts/experiments/run_all.sh report
+echo "main: FMUs and systems in dist/, results in report/ (open report/index.html)"

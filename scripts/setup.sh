@@ -4,7 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-DEB_PACKAGES=(libclang-dev pkg-config)
+# chromium: the headless browser tests/python/test_report.py renders the report in.
+DEB_PACKAGES=(libclang-dev pkg-config chromium)
 missing=()
 for p in "${DEB_PACKAGES[@]}"; do
     dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

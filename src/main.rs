@@ -51,6 +51,8 @@ enum Command {
     Fig8Poles(cli_seed000::Fig8Args),
     /// Co-simulate a system (.ssp) or one FMU (.fmu) with a fixed-step master; CSV of chosen variables.
     Run(runner::RunArgs),
+    /// N independent E2 closed loops over compensation_gain x load_mass in parallel threads; one CSV summary row per run.
+    Sweep(runner::sweep::SweepArgs),
     /// Table I of seed 002: critically damped SEA gains and phase margins next to the paper's.
     Table1(cli_sea::Table1Args),
     /// Gain-scale trade-off of seed 002 Fig. 5a: phase margin, settling time, overshoot vs GS.
@@ -92,6 +94,7 @@ fn run(command: Command) -> Result<()> {
         Command::Tune(args) => cli_seed000::tune(&args),
         Command::Fig8Poles(args) => cli_seed000::fig8_poles(&args),
         Command::Run(args) => runner::run(&args),
+        Command::Sweep(args) => runner::sweep::sweep(&args),
         Command::Table1(args) => cli_sea::table1(&args),
         Command::GainScale(args) => cli_sea::gain_scale(&args),
         Command::SeaBode(args) => cli_sea_freq::sea_bode(&args),

@@ -289,3 +289,74 @@ fn errors_are_one_clear_line_with_a_non_zero_exit() {
         }
     }
 }
+
+/// Run a packaged seed 000 loop (step at t = 0) and return (time, output).
+fn force_loop(system: &str, output: &str, extra: &[&str]) -> (Vec<f64>, Vec<f64>) {
+    let ssp = dist(system);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.csv");
+    let mut args = vec![
+        ssp.to_str().unwrap(),
+        "--record",
+        output,
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let o = run(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = parse_csv(&std::fs::read_to_string(&out).unwrap());
+    (csv.column("time"), csv.column(output))
+}
+
+/// Time after which `y` stays within 2 % of `target` (the run's end when it
+/// never settles).
+fn settled_from(t: &[f64], y: &[f64], target: f64) -> f64 {
+    t.iter()
+        .zip(y)
+        .filter(|(_, v)| (*v - target).abs() > 0.02 * target.abs())
+        .map(|(t, _)| *t)
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_hydraulic_force_loop_reaches_100_n_within_2_percent_by_0_1_s() {
+    // Seed 000 Fig. 5, compensated: the SSP's own 0.3 s, 0.1 ms experiment.
+    let (t, f) = force_loop("HydraulicForceLoop.ssp", "plant.force", &[]);
+    assert_eq!(t.len(), 3001);
+    assert_eq!(*t.last().unwrap(), 0.3);
+    let settle = settled_from(&t, &f, 100.0);
+    println!("compensated: within 2 % of 100 N from {settle:.4} s");
+    assert!(settle < 0.1, "settles at {settle} s");
+    // Without compensation the load motion pulls the force down and it
+    // has not settled by the end (E2).
+    let (t0, f0) = force_loop(
+        "HydraulicForceLoop.ssp",
+        "plant.force",
+        &["--set", "ctrl.compensation_gain=0"],
+    );
+    let low = f0[t0.iter().position(|t| *t >= 0.05).unwrap()..]
+        .iter()
+        .fold(f64::INFINITY, |a, b| a.min(*b));
+    println!("uncompensated: minimum {low:.1} N after 50 ms");
+    assert!(low < 80.0, "{low}");
+    assert!(settled_from(&t0, &f0, 100.0) > 0.25);
+}
+
+#[test]
+fn the_electric_torque_loop_reaches_10_nm_within_2_percent_by_0_1_s() {
+    // Seed 000 Fig. 6, compensated.
+    let (t, tq) = force_loop("ElectricTorqueLoop.ssp", "plant.torque", &[]);
+    assert_eq!(t.len(), 3001);
+    let settle = settled_from(&t, &tq, 10.0);
+    println!("compensated: within 2 % of 10 N.m from {settle:.4} s");
+    assert!(settle < 0.1, "settles at {settle} s");
+    let (t0, tq0) = force_loop(
+        "ElectricTorqueLoop.ssp",
+        "plant.torque",
+        &["--set", "ctrl.compensation_gain=0"],
+    );
+    let settle0 = settled_from(&t0, &tq0, 10.0);
+    println!("uncompensated: within 2 % from {settle0:.4} s");
+    assert!(settle0 > 5.0 * settle, "{settle0} vs {settle}");
+}

@@ -542,6 +542,15 @@ impl<M: FmuModel> Instance<M> {
         }
         match self.sim.model.do_step(current, step) {
             Ok(()) => {
+                // Last line of defence: no NaN or infinity leaves the FMU.
+                // (e.g. a controller stepped with h = f64::MAX overflows.)
+                if let Some((name, x)) = non_finite_output(&self.sim.model) {
+                    self.sim.phase = Error;
+                    return Err(CallError::error(format!(
+                        "fmi2DoStep at t = {current} with step {step}: output {name} became {x}; \
+                         the instance is in state Error (restore an FMU state or reset)"
+                    )));
+                }
                 self.sim.time = current + step;
                 Ok(())
             }
@@ -615,8 +624,30 @@ impl<M: FmuModel> Instance<M> {
         state: &mut *mut Simulation<M>,
     ) -> CallResult {
         self.require("fmi2DeSerializeFMUstate", ANY_LIVE)?;
+        const F: &str = "fmi2DeSerializeFMUstate";
         let sim: Simulation<M> = fmu_state::decode(M::NAME, &self.guid, bytes)
-            .map_err(|e| CallError::error(format!("fmi2DeSerializeFMUstate: {e}")))?;
+            .map_err(|e| CallError::error(format!("{F}: {e}")))?;
+        // The checksum catches damage, not a forged or hand-edited state:
+        // its time, parameters and inputs must pass the checks a set does.
+        if !sim.time.is_finite() {
+            return Err(CallError::error(format!(
+                "{F}: time {} is not finite",
+                sim.time
+            )));
+        }
+        for var in M::variables() {
+            if let Kind::Real {
+                get, set: Some(_), ..
+            } = var.kind
+            {
+                if matches!(var.causality, Causality::Parameter | Causality::Input) {
+                    check_value(var, Value::Real(get(&sim.model)), F)?;
+                }
+            }
+        }
+        sim.model
+            .validate()
+            .map_err(|e| CallError::error(format!("{F}: the state is inconsistent: {e}")))?;
         if state.is_null() {
             let ptr = Box::into_raw(Box::new(sim));
             self.states.push(ptr);
@@ -693,6 +724,17 @@ fn set_name(base: BaseType) -> &'static str {
         BaseType::Boolean => "fmi2SetBoolean",
         BaseType::String => "fmi2SetString",
     }
+}
+
+/// The first Real output of `model` that is NaN or infinite, if any.
+fn non_finite_output<M: FmuModel>(model: &M) -> Option<(&'static str, f64)> {
+    M::variables().iter().find_map(|v| match v.kind {
+        Kind::Real { get, .. } if v.causality == Causality::Output => {
+            let x = get(model);
+            (!x.is_finite()).then_some((v.name, x))
+        }
+        _ => None,
+    })
 }
 
 fn check_value<M>(var: &Variable<M>, value: Value, function: &str) -> CallResult {

@@ -14,6 +14,7 @@ mod master;
 mod model_info;
 mod slave;
 mod ssd;
+pub mod sweep;
 mod system;
 mod values;
 

@@ -23,7 +23,7 @@ BINARY = ROOT / "target" / "release" / "actuator-fmus"
 
 
 def test_there_are_systems():
-    assert "SeaImpedanceLoop" in [p.stem for p in SYSTEMS], "run scripts/build.sh"
+    assert {"SeaImpedanceLoop", "HydraulicForceLoop", "ElectricTorqueLoop"} <= {p.stem for p in SYSTEMS}, "run scripts/build.sh"
 
 
 def unit_of(v):

@@ -1,0 +1,4 @@
+#![no_main]
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    actuator_fmus_fuzz::deserialize_state(data);
+});

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Run every experiment of SPEC.md (E1-E8) into OUT_DIR (default report/),
+# keeping the criterion lines the scripts print in OUT_DIR/criteria.txt,
+# then write OUT_DIR/index.html. Needs scripts/build.sh to have run.
+# scripts/main.sh runs it on report/; tests/python/test_report.py on a
+# temporary folder.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+out=${1:-report}
+mkdir -p "$out"
+crit="$out/criteria.txt"
+: > "$crit"
+py=.venv/bin/python
+run() { PYTHONUNBUFFERED=1 "$py" "$@" | tee -a "$crit"; }
+run scripts/experiments/e1_stiffness.py dist/HydraulicActuator.fmu "$out"
+run scripts/experiments/sea_figures.py target/release/actuator-fmus "$out"
+run scripts/experiments/sea_cosim_figures.py dist "$out"
+run scripts/experiments/seed000_figures.py target/release/actuator-fmus dist "$out"
+"$py" scripts/experiments/report.py "$out"
