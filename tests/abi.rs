@@ -542,3 +542,75 @@ fn another_models_component_is_refused() {
         abi::free_instance::<HydraulicActuator>(hydraulic);
     }
 }
+
+/// A model whose step panics, standing in for a bug: the only way into the
+/// Fatal state.
+#[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
+struct Faulty {
+    x: f64,
+}
+
+static FAULTY_VARS: &[actuator_fmus::fmi2::Variable<Faulty>] =
+    &[
+        actuator_fmus::real_var!(Faulty, "x", 0, actuator_fmus::units::ONE, x)
+            .input(0.0)
+            .describe("an input"),
+    ];
+
+impl FmuModel for Faulty {
+    const NAME: &'static str = "Faulty";
+    const DESCRIPTION: &'static str = "panics in doStep";
+    const DEFAULT_EXPERIMENT: actuator_fmus::fmi2::DefaultExperiment =
+        actuator_fmus::fmi2::DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            tolerance: 1e-6,
+            step_size: 1e-3,
+        };
+    fn variables() -> &'static [actuator_fmus::fmi2::Variable<Self>] {
+        FAULTY_VARS
+    }
+    fn documentation() -> actuator_fmus::fmi2::Documentation {
+        actuator_fmus::fmi2::Documentation {
+            body_html: "",
+            references: &[],
+        }
+    }
+    fn validate(&self) -> Result<(), actuator_fmus::fmi2::ModelError> {
+        Ok(())
+    }
+    fn initialize(&mut self) -> Result<(), actuator_fmus::fmi2::ModelError> {
+        Ok(())
+    }
+    fn do_step(&mut self, _: f64, _: f64) -> Result<(), actuator_fmus::fmi2::ModelError> {
+        panic!("index out of bounds (simulated bug)")
+    }
+}
+
+#[test]
+fn a_panic_becomes_fmi2_fatal_and_the_fatal_state_refuses_everything_but_free() {
+    let c = instantiate::<Faulty>("fatal");
+    unsafe {
+        assert_eq!(abi::enter_initialization_mode::<Faulty>(c), OK);
+        assert_eq!(abi::exit_initialization_mode::<Faulty>(c), OK);
+        assert_eq!(abi::do_step::<Faulty>(c, 0.0, 1e-3), abi::FATAL);
+        assert!(
+            last_message("fatal").contains("internal error (index out of bounds (simulated bug))")
+        );
+        // Fatal (FMI 2.0 4.2.4): no function but fmi2FreeInstance may be called.
+        let mut v = [0.0];
+        assert_eq!(
+            abi::get_real::<Faulty>(c, [0u32].as_ptr(), 1, v.as_mut_ptr()),
+            abi::FATAL
+        );
+        assert_eq!(abi::reset::<Faulty>(c), abi::FATAL);
+        let mut s: fmi2FMUstate = null_mut();
+        assert_eq!(abi::get_fmu_state::<Faulty>(c, &mut s), abi::FATAL);
+        assert_eq!(
+            abi::set_debug_logging::<Faulty>(c, 1, 0, null()),
+            abi::FATAL
+        );
+        assert!(last_message("fatal").contains("state Fatal"));
+        abi::free_instance::<Faulty>(c);
+    }
+}
