@@ -138,6 +138,8 @@ struct VrIndex {
     real: Vec<u16>,
     integer: Vec<u16>,
     boolean: Vec<u16>,
+    /// Declaration indices of the Real outputs, checked after every step.
+    real_outputs: Vec<u16>,
 }
 
 const NONE: u16 = u16::MAX;
@@ -148,8 +150,12 @@ impl VrIndex {
             real: Vec::new(),
             integer: Vec::new(),
             boolean: Vec::new(),
+            real_outputs: Vec::new(),
         };
         for (i, v) in vars.iter().enumerate() {
+            if v.base_type() == BaseType::Real && v.causality == Causality::Output {
+                index.real_outputs.push(i as u16);
+            }
             let table = match v.base_type() {
                 BaseType::Real => &mut index.real,
                 BaseType::Integer => &mut index.integer,
@@ -544,7 +550,9 @@ impl<M: FmuModel> Instance<M> {
             Ok(()) => {
                 // Last line of defence: no NaN or infinity leaves the FMU.
                 // (e.g. a controller stepped with h = f64::MAX overflows.)
-                if let Some((name, x)) = non_finite_output(&self.sim.model) {
+                if let Some((name, x)) =
+                    non_finite_output(&self.sim.model, &self.index.real_outputs)
+                {
                     self.sim.phase = Error;
                     return Err(CallError::error(format!(
                         "fmi2DoStep at t = {current} with step {step}: output {name} became {x}; \
@@ -727,13 +735,16 @@ fn set_name(base: BaseType) -> &'static str {
 }
 
 /// The first Real output of `model` that is NaN or infinite, if any.
-fn non_finite_output<M: FmuModel>(model: &M) -> Option<(&'static str, f64)> {
-    M::variables().iter().find_map(|v| match v.kind {
-        Kind::Real { get, .. } if v.causality == Causality::Output => {
-            let x = get(model);
-            (!x.is_finite()).then_some((v.name, x))
+fn non_finite_output<M: FmuModel>(model: &M, real_outputs: &[u16]) -> Option<(&'static str, f64)> {
+    real_outputs.iter().find_map(|&i| {
+        let v = &M::variables()[i as usize];
+        match v.kind {
+            Kind::Real { get, .. } => {
+                let x = get(model);
+                (!x.is_finite()).then_some((v.name, x))
+            }
+            _ => None,
         }
-        _ => None,
     })
 }
 
