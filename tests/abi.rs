@@ -3,31 +3,19 @@
 //! table (FMI 2.0.4 section 4.2.4), written out here independently of the
 //! runtime's own table.
 
-use std::ffi::{c_char, c_void, CStr, CString};
+mod c_master;
+
+use std::ffi::CString;
 use std::ptr::{null, null_mut};
-use std::sync::Mutex;
 
 use actuator_fmus::fmi2::abi::{self, ERROR, OK};
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind, Variability};
 use actuator_fmus::fmi_sys::fmi2::*;
 use actuator_fmus::model_description::guid;
 use actuator_fmus::models::{
-    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
-    ReferenceSignal, SeaImpedanceController, SeaPlant,
+    ElectricActuator, HydraulicActuator, SeaImpedanceController, SeaPlant,
 };
-
-/// Run a generic check for every FMU of the project.
-macro_rules! each_fmu {
-    ($check:ident) => {
-        $check::<HydraulicActuator>();
-        $check::<ElectricActuator>();
-        $check::<HydraulicForceController>();
-        $check::<ElectricTorqueController>();
-        $check::<SeaPlant>();
-        $check::<SeaImpedanceController>();
-        $check::<ReferenceSignal>();
-    };
-}
+use c_master::{callbacks, last_message, leaked_callbacks};
 
 fn first_real<M: FmuModel>(causality: Causality, fixed: bool) -> (u32, f64) {
     find_real::<M>(causality, fixed).expect("declared")
@@ -43,60 +31,6 @@ fn find_real<M: FmuModel>(causality: Causality, fixed: bool) -> Option<(u32, f64
         }
         _ => None,
     })
-}
-
-static MESSAGES: Mutex<Vec<(String, u32, String)>> = Mutex::new(Vec::new());
-
-// Our FMUs always log through the format "%s" with exactly one string
-// argument, so a fixed-argument callee reads the same registers the
-// variadic call fills on x86-64 and aarch64.
-unsafe extern "C" fn logger(
-    _env: *mut c_void,
-    instance: *const c_char,
-    status: u32,
-    _category: *const c_char,
-    format: *const c_char,
-    message: *const c_char,
-) {
-    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    assert_eq!(text(format), "%s");
-    MESSAGES
-        .lock()
-        .unwrap()
-        .push((text(instance), status, text(message)));
-}
-
-fn callbacks() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                *const (),
-                unsafe extern "C" fn(
-                    *mut c_void,
-                    *const c_char,
-                    u32,
-                    *const c_char,
-                    *const c_char,
-                    ...
-                ),
-            >(logger as *const ())
-        }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    }
-}
-
-fn last_message(instance: &str) -> String {
-    MESSAGES
-        .lock()
-        .unwrap()
-        .iter()
-        .rev()
-        .find(|(i, _, _)| i == instance)
-        .map(|(_, _, m)| m.clone())
-        .unwrap_or_default()
 }
 
 fn instantiate_with<M: FmuModel>(
@@ -123,7 +57,7 @@ fn instantiate_with<M: FmuModel>(
 }
 
 fn instantiate<M: FmuModel>(name: &str) -> fmi2Component {
-    let cb = Box::leak(Box::new(callbacks()));
+    let cb = leaked_callbacks();
     let c = instantiate_with::<M>(
         name,
         fmi2Type_fmi2CoSimulation,

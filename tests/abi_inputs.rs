@@ -6,84 +6,16 @@
 //! currentCommunicationPoint. After each refusal the instance is still
 //! usable: it continues exactly as an undisturbed instance does.
 
-use std::ffi::{c_char, c_void, CStr, CString};
+mod c_master;
+
+use std::ffi::CString;
 use std::ptr::{null, null_mut};
-use std::sync::Mutex;
 
 use actuator_fmus::fmi2::abi::{self, ERROR, FATAL, OK};
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind};
 use actuator_fmus::fmi_sys::fmi2::*;
 use actuator_fmus::model_description::guid;
-use actuator_fmus::models::{
-    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
-    ReferenceSignal, SeaImpedanceController, SeaPlant,
-};
-
-/// Run a generic check for every FMU of the project (as in tests/abi.rs).
-macro_rules! each_fmu {
-    ($check:ident) => {
-        $check::<HydraulicActuator>();
-        $check::<ElectricActuator>();
-        $check::<HydraulicForceController>();
-        $check::<ElectricTorqueController>();
-        $check::<SeaPlant>();
-        $check::<SeaImpedanceController>();
-        $check::<ReferenceSignal>();
-    };
-}
-
-static MESSAGES: Mutex<Vec<(String, String)>> = Mutex::new(Vec::new());
-
-// Our FMUs always log through the format "%s" with one string argument
-// (see tests/abi.rs for why a fixed-argument callee is fine here).
-unsafe extern "C" fn logger(
-    _env: *mut c_void,
-    instance: *const c_char,
-    _status: u32,
-    _category: *const c_char,
-    format: *const c_char,
-    message: *const c_char,
-) {
-    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    assert_eq!(text(format), "%s");
-    MESSAGES
-        .lock()
-        .unwrap()
-        .push((text(instance), text(message)));
-}
-
-fn callbacks() -> &'static fmi2CallbackFunctions {
-    Box::leak(Box::new(fmi2CallbackFunctions {
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                *const (),
-                unsafe extern "C" fn(
-                    *mut c_void,
-                    *const c_char,
-                    u32,
-                    *const c_char,
-                    *const c_char,
-                    ...
-                ),
-            >(logger as *const ())
-        }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    }))
-}
-
-fn last_message(instance: &str) -> String {
-    MESSAGES
-        .lock()
-        .unwrap()
-        .iter()
-        .rev()
-        .find(|(i, _)| i == instance)
-        .map(|(_, m)| m.clone())
-        .unwrap_or_default()
-}
+use c_master::{last_message, leaked_callbacks};
 
 fn instantiate<M: FmuModel>(name: &str) -> fmi2Component {
     let n = CString::new(name).unwrap();
@@ -95,7 +27,7 @@ fn instantiate<M: FmuModel>(name: &str) -> fmi2Component {
             fmi2Type_fmi2CoSimulation,
             g.as_ptr(),
             r.as_ptr(),
-            callbacks(),
+            leaked_callbacks(),
             0,
             0,
         )
