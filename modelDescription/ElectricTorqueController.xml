@@ -219,14 +219,14 @@
     <InitialUnknowns>
       <Unknown index="4" dependencies="1 2 3"/>
       <Unknown index="5" dependencies="3"/>
-      <Unknown index="25" dependencies="8 9 10 11 12 13 14 16 17 18 19 24"/>
-      <Unknown index="26" dependencies="8 9 10 11 12 13 14 16 17 18 19 24"/>
-      <Unknown index="27" dependencies="8 9 10 11 12 13 14 16 17 18 19 24"/>
-      <Unknown index="28" dependencies="19 24"/>
-      <Unknown index="29" dependencies="8 9 10 11 12 13 14 16 17 18 19 24"/>
-      <Unknown index="30" dependencies="8 9 10 11 12 13 14 16 17 18 19 24"/>
-      <Unknown index="31" dependencies="8 9 10 11 12 13 14 16 17 19 24"/>
-      <Unknown index="32" dependencies="8 9 10 11 12 13 14 16 17 18 19 24"/>
+      <Unknown index="25" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="26" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="27" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="28" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="29" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="30" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="31" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="32" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

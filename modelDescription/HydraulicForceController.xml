@@ -252,14 +252,14 @@
     <InitialUnknowns>
       <Unknown index="7" dependencies="1 2 4"/>
       <Unknown index="8" dependencies="4"/>
-      <Unknown index="33" dependencies="9 10 11 12 13 14 15 17 18 19 20 21 22 23 24 25 26 27 32"/>
-      <Unknown index="34" dependencies="9 10 11 12 13 14 15 17 18 19 20 21 22 23 24 25 26 27 32"/>
-      <Unknown index="35" dependencies="9 10 11 12 13 14 15 17 18 19 20 21 22 23 24 25 26 27 32"/>
-      <Unknown index="36" dependencies="9 20 23 26 27 32"/>
-      <Unknown index="37" dependencies="9 10 11 12 13 14 15 17 18 19 20 21 22 23 24 25 26 27 32"/>
-      <Unknown index="38" dependencies="9 10 11 12 13 14 15 17 18 19 20 21 22 23 24 25 26 27 32"/>
-      <Unknown index="39" dependencies="9 20 23 26 27 32"/>
-      <Unknown index="40" dependencies="9 10 11 12 13 14 15 17 18 19 20 21 22 23 24 25 26 27 32"/>
+      <Unknown index="33" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="34" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="35" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="36" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="37" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="38" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="39" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="40" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

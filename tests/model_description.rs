@@ -149,3 +149,54 @@ fn initial_pressure_a_depends_on_what_alpha_and_pb_depend_on() {
         "the load starts at rest whatever the parameters"
     );
 }
+
+/// A start-valued HydraulicForceController with `reals` set, initialised:
+/// K_p in use, or None when initialisation fails.
+fn force_controller_kp(reals: &[(&str, f64)], auto_tune: bool) -> Option<f64> {
+    type M = HydraulicForceController;
+    let vars = M::variables();
+    let var = |n: &str| vars.iter().find(|v| v.name == n).unwrap();
+    let mut m = actuator_fmus::fmi2::instance::Simulation::<M>::with_start_values().model;
+    for &(name, x) in reals {
+        let Kind::Real { set: Some(set), .. } = var(name).kind else {
+            panic!("{name} is not a settable Real")
+        };
+        set(&mut m, x);
+    }
+    let Kind::Boolean { set: Some(set), .. } = var("auto_tune").kind else {
+        panic!("auto_tune")
+    };
+    set(&mut m, auto_tune);
+    m.validate().ok()?;
+    m.initialize().ok()?;
+    let Kind::Real { get, .. } = var("proportional_gain_used").kind else {
+        panic!("proportional_gain_used")
+    };
+    Some(get(&m))
+}
+
+#[test]
+fn tuned_gains_list_every_parameter_because_the_search_jumps() {
+    // The tuned K_p comes from a discrete search: a small change of a
+    // parameter usually keeps the same grid design, a large one moves it.
+    let k0 = force_controller_kp(&[], true).unwrap();
+    let stiff = force_controller_kp(&[("load_stiffness", 1e5)], true).unwrap();
+    assert!(
+        (stiff / k0).ln().abs() > 2f64.ln(),
+        "K_p {k0} at 0 N/m and {stiff} at 1e5 N/m"
+    );
+    // With auto_tune off the manual gains are used: they are dependencies too.
+    let manual = force_controller_kp(&[("proportional_gain", 3e-5)], false).unwrap();
+    assert_eq!(manual, 3e-5);
+
+    let vars = HydraulicForceController::variables();
+    let parameters: Vec<usize> = (0..vars.len())
+        .filter(|&k| vars[k].causality == Causality::Parameter)
+        .collect();
+    let deps = actuator_fmus::model_description::initial_dependencies::<HydraulicForceController>();
+    let searched: Vec<_> = deps.iter().filter(|(i, _)| vars[*i].searched).collect();
+    assert_eq!(searched.len(), 8, "the eight tuned values");
+    for (i, d) in searched {
+        assert_eq!(d, &parameters, "{}", vars[*i].name);
+    }
+}

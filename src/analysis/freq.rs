@@ -2,11 +2,12 @@
 //! gain/phase crossovers, stability margins and closed-loop bandwidth.
 //!
 //! Crossovers are bracketed by a sign change between neighbouring grid points
-//! and refined by bisection in log-frequency, so the result does not depend on
+//! and refined by Brent's method in log-frequency, so the result does not depend on
 //! the grid density once the grid resolves each crossing (a crossing pair
 //! that falls between two grid points is missed: use a denser grid).
 
 use crate::analysis::tf::FreqResponse;
+use nalgebra::Complex;
 use std::f64::consts::PI;
 
 /// `n` logarithmically spaced frequencies from `w_min` to `w_max` (inclusive).
@@ -79,60 +80,133 @@ pub fn bode(sys: &impl FreqResponse, w: &[f64]) -> Vec<BodePoint> {
         .collect()
 }
 
-/// Bisection on `f` over [a, b] in log-frequency; `f(a)` and `f(b)` bracket a root.
-fn bisect_log(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
-    let mut fa = f(a);
-    for _ in 0..200 {
-        let m = (a * b).sqrt();
-        if (b - a) <= 1e-13 * m {
-            return m;
-        }
-        let fm = f(m);
-        if fm == 0.0 {
-            return m;
-        }
-        if (fm > 0.0) == (fa > 0.0) {
-            a = m;
-            fa = fm;
-        } else {
-            b = m;
-        }
+/// Root of `f` between `a` and `b` (`f(a)`, `f(b)` of opposite signs, or
+/// one of them zero), found in log-frequency to 1e-13 relative by Brent's
+/// method: inverse quadratic or secant steps, bisection whenever they do
+/// not shrink the bracket fast enough. A smooth crossover takes 6-10
+/// evaluations where bisection takes 45; the bracket is kept, so a root
+/// is never lost. (The `roots` crate's Brent re-evaluates an end point on
+/// every iteration, which doubles the cost this is here to save.)
+pub fn refine_log(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
+    refine_log_from(&f, (a, f(a)), (b, f(b)))
+}
+
+/// [`refine_log`] with the values at the ends already known.
+fn refine_log_from(f: impl Fn(f64) -> f64, (a, fa): (f64, f64), (b, fb): (f64, f64)) -> f64 {
+    let g = |u: f64| f(u.exp());
+    let (mut a, mut b) = (a.ln(), b.ln());
+    let (mut fa, mut fb) = (fa, fb);
+    if fa == 0.0 {
+        return a.exp();
     }
-    (a * b).sqrt()
+    let (mut c, mut fc) = (b, fb);
+    let (mut d, mut e) = (b - a, b - a);
+    for _ in 0..200 {
+        if (fb > 0.0) == (fc > 0.0) {
+            (c, fc) = (a, fa);
+            d = b - a;
+            e = d;
+        }
+        if fc.abs() < fb.abs() {
+            (a, fa) = (b, fb);
+            (b, fb) = (c, fc);
+            (c, fc) = (a, fa);
+        }
+        let tol = 2.0 * f64::EPSILON * b.abs() + 0.5e-13;
+        let half = 0.5 * (c - b);
+        if half.abs() <= tol || fb == 0.0 {
+            break;
+        }
+        if e.abs() >= tol && fa.abs() > fb.abs() {
+            // Interpolate: secant with two points, inverse quadratic with three.
+            let s = fb / fa;
+            let (mut p, mut q) = if a == c {
+                (2.0 * half * s, 1.0 - s)
+            } else {
+                let (qa, r) = (fa / fc, fb / fc);
+                (
+                    s * (2.0 * half * qa * (qa - r) - (b - a) * (r - 1.0)),
+                    (qa - 1.0) * (r - 1.0) * (s - 1.0),
+                )
+            };
+            if p > 0.0 {
+                q = -q;
+            }
+            p = p.abs();
+            if 2.0 * p < (3.0 * half * q - (tol * q).abs()).min((e * q).abs()) {
+                e = d;
+                d = p / q;
+            } else {
+                d = half;
+                e = d;
+            }
+        } else {
+            d = half;
+            e = d;
+        }
+        (a, fa) = (b, fb);
+        b += if d.abs() > tol { d } else { tol.copysign(half) };
+        fb = g(b);
+    }
+    b.exp()
 }
 
 /// Frequencies where |sys(jw)| crosses 1, ascending.
 pub fn gain_crossovers(sys: &impl FreqResponse, w: &[f64]) -> Vec<f64> {
-    let f = |x: f64| sys.eval_jw(x).norm().ln();
-    let vals: Vec<f64> = w.iter().map(|&x| f(x)).collect();
+    let vals: Vec<_> = w.iter().map(|&x| sys.eval_jw(x)).collect();
+    gain_crossovers_on(w, &vals, |x| sys.eval_jw(x))
+}
+
+/// Gain crossovers from the values `vals` of the response on the grid `w`;
+/// `at` evaluates it between grid points (only there, to refine).
+pub fn gain_crossovers_on(
+    w: &[f64],
+    vals: &[Complex<f64>],
+    at: impl Fn(f64) -> Complex<f64>,
+) -> Vec<f64> {
+    let f = |x: f64| at(x).norm_sqr().ln();
     let mut out = Vec::new();
     for i in 0..w.len().saturating_sub(1) {
-        if (vals[i] > 0.0) != (vals[i + 1] > 0.0) {
-            out.push(bisect_log(f, w[i], w[i + 1]));
+        let (a, b) = (vals[i].norm_sqr(), vals[i + 1].norm_sqr());
+        if (a > 1.0) != (b > 1.0) {
+            out.push(refine_log_from(f, (w[i], a.ln()), (w[i + 1], b.ln())));
         }
     }
     out
 }
 
-/// Frequencies where the unwrapped phase crosses an odd multiple of -180 deg, ascending.
+/// Frequencies where the phase crosses an odd multiple of -180 deg, ascending.
 pub fn phase_crossovers(sys: &impl FreqResponse, w: &[f64]) -> Vec<f64> {
-    let pts = bode(sys, w);
+    let vals: Vec<_> = w.iter().map(|&x| sys.eval_jw(x)).collect();
+    phase_crossovers_on(w, &vals, |x| sys.eval_jw(x))
+}
+
+/// Phase crossovers from grid values, as [`gain_crossovers_on`]. The
+/// response crosses the negative real axis between two grid points when
+/// the chord joining them does: the imaginary part changes sign (a value
+/// exactly on the axis counts with the upper half plane) where the real part
+/// of the chord is negative. That is the unwrapped phase passing an odd
+/// multiple of 180 deg, tested without an arctangent per grid point; the
+/// crossing is refined on arg(-L), which is zero there and continuous nearby.
+pub fn phase_crossovers_on(
+    w: &[f64],
+    vals: &[Complex<f64>],
+    at: impl Fn(f64) -> Complex<f64>,
+) -> Vec<f64> {
+    let f = |x: f64| (-at(x)).arg();
     let mut out = Vec::new();
-    for i in 0..pts.len().saturating_sub(1) {
-        let (a, b) = (pts[i].phase, pts[i + 1].phase);
-        let (lo, hi) = (a.min(b), a.max(b));
-        // Odd multiples m*pi with lo < m*pi <= hi (or lo <= m*pi < hi).
-        let m_lo = ((lo / PI - 1.0) / 2.0).ceil() as i64;
-        let m_hi = ((hi / PI - 1.0) / 2.0).floor() as i64;
-        for m in m_lo..=m_hi {
-            let target = (2 * m + 1) as f64 * PI;
-            if target == b {
-                continue; // counted in the next interval
-            }
-            // Phase near w[i], unwrapped relative to the left grid point.
-            let base = a;
-            let g = |x: f64| base + wrap_pi(sys.eval_jw(x).arg() - base) - target;
-            out.push(bisect_log(g, pts[i].w, pts[i + 1].w));
+    for i in 0..w.len().saturating_sub(1) {
+        let (a, b) = (vals[i], vals[i + 1]);
+        if (a.im >= 0.0) == (b.im >= 0.0) {
+            continue;
+        }
+        let t = a.im / (a.im - b.im);
+        if a.re + t * (b.re - a.re) < 0.0 {
+            out.push(refine_log_from(
+                f,
+                (w[i], (-a).arg()),
+                (w[i + 1], (-b).arg()),
+            ));
         }
     }
     out
@@ -213,7 +287,7 @@ pub fn bandwidth(closed_loop: &impl FreqResponse, w: &[f64]) -> Option<f64> {
     let f = |x: f64| closed_loop.eval_jw(x).norm() - level;
     for i in 0..w.len().saturating_sub(1) {
         if f(w[i]) >= 0.0 && f(w[i + 1]) < 0.0 {
-            return Some(bisect_log(f, w[i], w[i + 1]));
+            return Some(refine_log(f, w[i], w[i + 1]));
         }
     }
     None
@@ -288,6 +362,25 @@ mod tests {
         assert!((m.gain_margin - PI / (2.0 * k * t)).abs() < 1e-9);
         // The next crossing of the negative real axis, phase -540 deg, is at 5 pi/(2T).
         assert!((m.phase_crossovers[1] - 5.0 * PI / (2.0 * t)).abs() < 1e-6);
+    }
+
+    #[test]
+    fn brent_finds_a_crossover_in_few_evaluations() {
+        // |K / (jw (jw + 1))| = 1 at w^2 = (sqrt(1 + 4 K^2) - 1) / 2.
+        let k: f64 = 30.0;
+        let wc = ((1.0 + 4.0 * k * k).sqrt() / 2.0 - 0.5).sqrt();
+        let calls = std::cell::Cell::new(0);
+        let f = |w: f64| {
+            calls.set(calls.get() + 1);
+            (k / (w * (1.0 + w * w).sqrt())).ln()
+        };
+        let root = refine_log(f, 1.0, 10.0);
+        assert!((root - wc).abs() <= 1e-12 * wc, "{root} vs {wc}");
+        // Bisection to the same 1e-13 bracket takes 45 halvings of ln 10.
+        assert!(calls.get() <= 16, "{} evaluations", calls.get());
+        // A kink (a function that is not smooth) still converges inside the bracket.
+        let root = refine_log(|w: f64| if w < 3.0 { -1.0 } else { w - 2.0 }, 1.0, 10.0);
+        assert!((root - 3.0).abs() < 1e-11, "{root}");
     }
 
     #[test]

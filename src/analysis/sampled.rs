@@ -35,8 +35,9 @@ const MAX_N: usize = 12;
 
 /// With R = (z_m1 I - M)^-1 for a real n x n matrix `m` (row major):
 /// (c R b, -c R^2 b), the value and the z-derivative of c (zI - A)^-1 b when
-/// M = A - (z - z_m1) I. Gaussian elimination with partial pivoting.
-fn resolvent(m: &[f64], b: &[f64], c: &[f64], zm1: C64) -> (C64, C64) {
+/// M = A - (z - z_m1) I. Gaussian elimination with partial pivoting; the
+/// derivative (a second solve) only `with_derivative`, else zero.
+fn resolvent(m: &[f64], b: &[f64], c: &[f64], zm1: C64, with_derivative: bool) -> (C64, C64) {
     let n = b.len();
     assert!(n <= MAX_N, "state dimension {n} > {MAX_N}");
     let zero = C64::new(0.0, 0.0);
@@ -88,9 +89,13 @@ fn resolvent(m: &[f64], b: &[f64], c: &[f64], zm1: C64) -> (C64, C64) {
         x
     };
     let x = solve(&rhs);
-    let y = solve(&x);
     let dot = |v: &[C64; MAX_N]| (0..n).map(|i| v[i] * c[i]).sum::<C64>();
-    (dot(&x), -dot(&y))
+    let derivative = if with_derivative {
+        -dot(&solve(&x))
+    } else {
+        zero
+    };
+    (dot(&x), derivative)
 }
 
 fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
@@ -122,7 +127,7 @@ impl DiscreteSs {
     /// Transfer function c (zI - A)^-1 b + d at `z`.
     pub fn eval_z(&self, z: C64) -> C64 {
         let m: Vec<f64> = row_major(&self.a);
-        resolvent(&m, self.b.as_slice(), self.c.as_slice(), z).0 + self.d
+        resolvent(&m, self.b.as_slice(), self.c.as_slice(), z, false).0 + self.d
     }
 }
 
@@ -207,13 +212,23 @@ impl SampledPlant {
 
     /// G(z) given z - 1.
     pub fn eval_shifted(&self, zm1: C64) -> C64 {
-        self.eval_with_derivative(zm1).0
+        self.resolvent(zm1, false).0
     }
 
     /// (G(z), G'(z)) given z - 1.
     pub fn eval_with_derivative(&self, zm1: C64) -> (C64, C64) {
+        self.resolvent(zm1, true)
+    }
+
+    fn resolvent(&self, zm1: C64, with_derivative: bool) -> (C64, C64) {
         let m = &self.model;
-        let (g, dg) = resolvent(&self.ad_minus_i, m.b.as_slice(), m.c.as_slice(), zm1);
+        let (g, dg) = resolvent(
+            &self.ad_minus_i,
+            m.b.as_slice(),
+            m.c.as_slice(),
+            zm1,
+            with_derivative,
+        );
         (g + m.d, dg)
     }
 
@@ -327,7 +342,13 @@ impl<'a> DelayedLoop<'a> {
     /// (L(z), L'(z)) with z - 1 supplied.
     fn open_shifted(&self, z: C64, zm1: C64) -> (C64, C64) {
         let c = &self.controller;
-        let (k, dk) = resolvent(&self.ctrl_a_minus_i, c.b.as_slice(), c.c.as_slice(), zm1);
+        let (k, dk) = resolvent(
+            &self.ctrl_a_minus_i,
+            c.b.as_slice(),
+            c.c.as_slice(),
+            zm1,
+            true,
+        );
         let k = k + c.d;
         let (g, dg) = self.plant.eval_with_derivative(zm1);
         let l = k * g / z;
@@ -428,41 +449,47 @@ impl<'a> DelayedLoop<'a> {
     /// Unit reference step from rest, sampled at the steps: settling time
     /// and overshoot, with early exits as set in `opt`.
     pub fn step_metrics(&self, opt: &StepOptions) -> Result<StepMetrics, StepAbort> {
-        let poles = self.poles().ok_or(StepAbort::Unstable)?;
-        if poles.iter().any(|p| p.norm() >= 1.0) {
-            return Err(StepAbort::Unstable);
-        }
         let cl = self.closed_loop();
         let n = cl.a.nrows();
         let y_inf = final_value(&cl);
         let tol = opt.band * y_inf.abs();
         let h = self.plant.h;
         let cap = (opt.t_cap / h).ceil() as usize;
+        // Exact samples y_K = y_inf - c A^K x_inf (x_inf = (I - A)^-1 b) at
+        // a few instants after `abort_after`: one outside the band proves
+        // the settling time longer, without simulating. The first comes
+        // before the eigenvalues, since most designs that get this far in a
+        // search fail it.
+        let k_a = (opt.abort_after / h).floor() as usize + 1;
+        let probe = match steady_state(&cl) {
+            Some(x_inf) if opt.abort_after.is_finite() && k_a < cap => {
+                let v = powers_applied(&cl.a, &x_inf, &[k_a]).swap_remove(0);
+                if cl.c.dot(&v).abs() > tol {
+                    return Err(StepAbort::Slower);
+                }
+                Some(v)
+            }
+            _ => None,
+        };
+        let poles = self.poles().ok_or(StepAbort::Unstable)?;
+        if poles.iter().any(|p| p.norm() >= 1.0) {
+            return Err(StepAbort::Unstable);
+        }
         let (k_end, proven) = match self.proven_horizon(&poles, tol) {
             Some(k) if k <= cap => (k, true),
             _ => (cap, false),
         };
-        if opt.abort_after.is_finite() {
-            // Exact samples y_K = y_inf - c A^K x_inf (x_inf = (I - A)^-1 b)
-            // at a few instants after `abort_after`: one outside the band
-            // proves the settling time longer, without simulating.
-            // Up to PROBES instants, evenly from the limit to the horizon.
-            let k_a = (opt.abort_after / h).floor() as usize + 1;
-            if k_a < k_end {
-                if let Some(x_inf) = steady_state(&cl) {
-                    let stride = (k_end - k_a).div_ceil(PROBES).max(1);
-                    let jump = powers_applied(&cl.a, &x_inf, &[k_a]);
-                    let step_by = power(&cl.a, stride);
-                    let mut v = jump[0].clone();
-                    let mut k = k_a;
-                    while k <= k_end {
-                        if cl.c.dot(&v).abs() > tol {
-                            return Err(StepAbort::Slower);
-                        }
-                        v = &step_by * v;
-                        k += stride;
-                    }
+        if let Some(mut v) = probe.filter(|_| k_a < k_end) {
+            // The rest of up to PROBES instants, evenly from the limit to the horizon.
+            let stride = (k_end - k_a).div_ceil(PROBES).max(1);
+            let step_by = power(&cl.a, stride);
+            let mut k = k_a + stride;
+            while k <= k_end {
+                v = &step_by * v;
+                if cl.c.dot(&v).abs() > tol {
+                    return Err(StepAbort::Slower);
                 }
+                k += stride;
             }
         }
         let a = row_major(&cl.a);

@@ -59,9 +59,9 @@ impl PidGains {
 
     /// C(z) with `zm1 = z - 1` supplied (accurate near z = 1).
     pub fn eval_shifted(&self, z: Complex<f64>, zm1: Complex<f64>, h: f64) -> Complex<f64> {
-        let mut c = Complex::new(self.kp, 0.0) + z * (self.ki * h) / zm1;
+        let mut c = Complex::new(self.kp, 0.0) + integral_term(z, zm1, h) * self.ki;
         if self.kd != 0.0 {
-            c += zm1 * self.kd / (z * (self.tf + h) - self.tf);
+            c += derivative_term(z, zm1, h, self.tf) * self.kd;
         }
         c
     }
@@ -77,6 +77,16 @@ impl PidGains {
             d: self.kp + self.ki * h + b,
         }
     }
+}
+
+/// C(z) is linear in the gains, K_p + K_i I(z) + K_d D(z): I(z) = h z / (z - 1).
+pub fn integral_term(z: Complex<f64>, zm1: Complex<f64>, h: f64) -> Complex<f64> {
+    z * h / zm1
+}
+
+/// D(z) = (z - 1) / ((T_f + h) z - T_f), the filtered backward difference.
+pub fn derivative_term(z: Complex<f64>, zm1: Complex<f64>, h: f64, tf: f64) -> Complex<f64> {
+    zm1 / (z * (tf + h) - tf)
 }
 
 /// The controller's discrete state and limits.

@@ -46,26 +46,30 @@
 //! **Search.** A grid of 24 w_c (log) x 10 a_i (log) x 7 b_d (0 and six
 //! log-spaced values 0.01..1.5), fastest crossovers first. A design is
 //! dropped as soon as it fails: the phase margin at w_c (one evaluation of
-//! L), then a pre-screen of the margins on the grid (the plant's response
-//! there is computed once), then the exact margins (crossovers refined by
-//! bisection, [`crate::analysis::freq::margins`]), then the step response,
-//! which is given up once any sample after the best t_s so far is outside
-//! the band (tested first at 256 exact instants, y_K = y_inf - c A^K x_inf,
-//! without simulating). The best grid point is refined by a compass search
-//! on (ln w_c, ln a_i, ln b_d), halving the steps six times, at most 300
-//! further designs. Ties keep the first found.
+//! L), then a pre-screen of the margins on the frequency grid, then the
+//! exact margins (crossovers bracketed on the grid and refined by Brent's
+//! method, [`crate::analysis::freq::gain_crossovers_on`]), then the step
+//! response, which is given up once any sample after the best t_s so far is
+//! outside the band (tested first at one exact instant before the
+//! closed-loop poles are computed, then at up to 256, y_K = y_inf - c A^K
+//! x_inf, without simulating). The best grid point is refined by a compass
+//! search on (ln w_c, ln a_i, ln b_d), halving the steps six times, at most
+//! 300 further designs. Ties keep the first found.
 //!
-//! **Cost.** About 1700 designs, of which a few hundred reach the margins
-//! and a few dozen the step response: 30-110 ms per loop for the seed 000
-//! plants at h = 0.1 ms and 1 ms (release build, one core;
-//! `actuator-fmus tune` prints it).
+//! **Cost.** L = K_p P + K_i I P + K_d D P is linear in the gains: P = G/z
+//! and I P are computed once per grid frequency (and once per crossover
+//! w_c), so a design costs a few complex products per frequency, and the
+//! plant itself is evaluated only to refine crossovers. About 1700 designs,
+//! of which a few hundred reach the exact margins and a few dozen the step
+//! response: 5-15 ms per loop for the seed 000 plants at h = 0.1 ms and
+//! 1 ms (release build, one core; `actuator-fmus tune` prints it).
 
 use std::fmt;
 
-use crate::analysis::freq::{self, wrap_pi, Margins};
+use crate::analysis::freq::{self, wrap_pi};
 use crate::analysis::sampled::{self, DelayedLoop, SampledPlant, StepAbort, StepOptions};
 use crate::analysis::tf::{Tf, TfError};
-use crate::control::pid::PidGains;
+use crate::control::pid::{self, PidGains};
 use nalgebra::Complex;
 
 /// Rounds of the compass search (each halves the steps) and its budget of
@@ -159,8 +163,8 @@ pub enum TuneError {
     Plant(TfError),
     /// The step is not positive and finite.
     BadStep(f64),
-    /// No design on the grid meets the criterion.
-    NoFeasibleDesign,
+    /// No design on the grid meets the criterion: how many failed which test.
+    NoFeasibleDesign(Rejections, Criterion),
 }
 
 impl fmt::Display for TuneError {
@@ -168,12 +172,85 @@ impl fmt::Display for TuneError {
         match self {
             TuneError::Plant(e) => write!(f, "plant model unusable for tuning: {e}"),
             TuneError::BadStep(h) => write!(f, "communication step {h} must be positive"),
-            TuneError::NoFeasibleDesign => f.write_str(
-                "no PID design reaches 60 deg phase margin, 6 dB gain margin and \
-                 at most 5 % overshoot on this loop",
-            ),
+            TuneError::NoFeasibleDesign(r, c) => {
+                write!(
+                    f,
+                    "no PID design reaches {} deg phase margin, {:.1} dB gain margin and at most \
+                     {} % overshoot on this loop: of {} designs tried",
+                    c.min_phase_margin_deg,
+                    20.0 * c.min_gain_margin.log10(),
+                    100.0 * c.max_overshoot,
+                    r.total()
+                )?;
+                let reasons = [
+                    (r.phase_margin, format!("have a phase margin below {} deg", c.min_phase_margin_deg)),
+                    (r.gain_margin, format!("have a gain margin below {:.1} dB", 20.0 * c.min_gain_margin.log10())),
+                    (r.unstable, "give an unstable closed loop".to_string()),
+                    (r.overshoot, format!("overshoot by more than {} %", 100.0 * c.max_overshoot)),
+                    (
+                        r.unproven,
+                        format!(
+                            "cannot be shown to settle in the {} % band within {} s (a very slow closed-loop mode)",
+                            100.0 * c.band,
+                            c.t_cap
+                        ),
+                    ),
+                ];
+                let parts: Vec<String> = reasons
+                    .iter()
+                    .filter(|(n, _)| *n > 0)
+                    .map(|(n, why)| format!("{n} {why}"))
+                    .collect();
+                write!(f, ", {}", parts.join(", "))
+            }
         }
     }
+}
+
+/// Designs dropped by each test of the criterion.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Rejections {
+    pub phase_margin: usize,
+    pub gain_margin: usize,
+    pub unstable: usize,
+    pub overshoot: usize,
+    /// Settling not proven within the horizon.
+    pub unproven: usize,
+    /// Slower than the best design so far (not a failure of the criterion).
+    pub slower: usize,
+}
+
+impl Rejections {
+    fn count(&mut self, why: Rejection) {
+        let n = match why {
+            Rejection::PhaseMargin => &mut self.phase_margin,
+            Rejection::GainMargin => &mut self.gain_margin,
+            Rejection::Unstable => &mut self.unstable,
+            Rejection::Overshoot => &mut self.overshoot,
+            Rejection::Unproven => &mut self.unproven,
+            Rejection::Slower => &mut self.slower,
+        };
+        *n += 1;
+    }
+
+    pub fn total(&self) -> usize {
+        self.phase_margin
+            + self.gain_margin
+            + self.unstable
+            + self.overshoot
+            + self.unproven
+            + self.slower
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Rejection {
+    PhaseMargin,
+    GainMargin,
+    Unstable,
+    Overshoot,
+    Unproven,
+    Slower,
 }
 
 impl std::error::Error for TuneError {}
@@ -188,42 +265,84 @@ struct Candidate {
     overshoot: f64,
 }
 
+/// The parts of L(z) = C(z) G(z) / z at one frequency that do not depend
+/// on the gains: L = K_p P + K_i I P + K_d D(T_f) P with P = G / z,
+/// I and D the PID's terms ([`crate::control::pid::integral_term`]).
+#[derive(Clone, Copy, Debug)]
+struct LoopTerms {
+    z: Complex<f64>,
+    zm1: Complex<f64>,
+    /// G(z) / z.
+    plant: Complex<f64>,
+    /// I(z) G(z) / z.
+    integral: Complex<f64>,
+}
+
+impl LoopTerms {
+    fn new(plant: &SampledPlant, w: f64) -> Self {
+        let (z, zm1) = sampled::unit_circle(w, plant.h);
+        let p = plant.eval_shifted(zm1) / z;
+        LoopTerms {
+            z,
+            zm1,
+            plant: p,
+            integral: pid::integral_term(z, zm1, plant.h) * p,
+        }
+    }
+
+    fn open_loop(&self, g: &PidGains, h: f64) -> Complex<f64> {
+        let mut l = self.plant * g.kp + self.integral * g.ki;
+        if g.kd != 0.0 {
+            l += self.plant * (pid::derivative_term(self.z, self.zm1, h, g.tf) * g.kd);
+        }
+        l
+    }
+}
+
 /// The tuning problem for one plant and step.
 struct Problem {
     plant: SampledPlant,
-    /// Frequency grid of the margins and G(e^{j w h}) on it.
+    /// Frequency grid of the margins and the loop terms on it.
     grid: Vec<f64>,
-    plant_on_grid: Vec<Complex<f64>>,
+    terms: Vec<LoopTerms>,
+    /// The terms at the last crossover asked for (the grid's inner loops
+    /// keep w_c while a_i and b_d vary).
+    at_crossover: Option<(f64, LoopTerms)>,
     crit: Criterion,
     h: f64,
     evaluations: usize,
+    /// Why designs were dropped, for the error message when none is left.
+    rejections: Rejections,
 }
 
 impl Problem {
     fn new(plant: SampledPlant, grid: Vec<f64>, crit: Criterion, h: f64) -> Self {
-        let plant_on_grid = grid.iter().map(|&w| plant.eval_w(w)).collect();
+        let terms = grid.iter().map(|&w| LoopTerms::new(&plant, w)).collect();
         Problem {
             plant,
             grid,
-            plant_on_grid,
+            terms,
+            at_crossover: None,
             crit,
             h,
             evaluations: 0,
+            rejections: Rejections::default(),
         }
     }
 
-    /// L(e^{j w h}) = C(z) G(z) / z for `gains`; G from the cache on grid points.
-    fn open_loop(&self, gains: &PidGains, w: f64) -> Complex<f64> {
-        let (z, zm1) = sampled::unit_circle(w, self.h);
-        let g = match self.grid.binary_search_by(|x| x.total_cmp(&w)) {
-            Ok(i) => self.plant_on_grid[i],
-            Err(_) => self.plant.eval_shifted(zm1),
-        };
-        gains.eval_shifted(z, zm1, self.h) * g / z
+    fn terms_at_crossover(&mut self, w: f64) -> LoopTerms {
+        match self.at_crossover {
+            Some((wc, t)) if wc == w => t,
+            _ => {
+                let t = LoopTerms::new(&self.plant, w);
+                self.at_crossover = Some((w, t));
+                t
+            }
+        }
     }
 
     /// Gains of a design, K_p from |L(e^{j w_c h})| = 1.
-    fn gains(&self, d: &Design) -> PidGains {
+    fn gains(&self, d: &Design, at_wc: &LoopTerms) -> PidGains {
         let t_d = d.derivative_ratio / d.crossover;
         let unit = PidGains {
             kp: 1.0,
@@ -231,9 +350,7 @@ impl Problem {
             kd: t_d,
             tf: t_d / DERIVATIVE_FILTER_RATIO,
         };
-        let (z, zm1) = sampled::unit_circle(d.crossover, self.h);
-        let l1 = unit.eval_shifted(z, zm1, self.h) * self.plant.eval_shifted(zm1) / z;
-        let kp = 1.0 / l1.norm();
+        let kp = 1.0 / at_wc.open_loop(&unit, self.h).norm();
         PidGains {
             kp,
             ki: kp * unit.ki,
@@ -242,101 +359,113 @@ impl Problem {
         }
     }
 
-    /// Pre-screen on the cached grid: false when some gain crossover has
+    /// Pre-screen on the grid values `l`: false when some gain crossover has
     /// both neighbouring grid points more than 1 deg short of the phase
     /// margin, or some phase crossover both neighbours 10 % above the gain
     /// limit (the exact margins follow for the designs that pass).
-    fn passes_on_grid(&self, gains: &PidGains) -> bool {
+    fn passes_on_grid(&self, l: &[Complex<f64>]) -> Result<(), Rejection> {
         let crit = &self.crit;
-        let l: Vec<Complex<f64>> = self
-            .grid
-            .iter()
-            .zip(&self.plant_on_grid)
-            .map(|(&w, g)| {
-                let (z, zm1) = sampled::unit_circle(w, self.h);
-                gains.eval_shifted(z, zm1, self.h) * g / z
-            })
-            .collect();
         let pm_limit = crit.min_phase_margin_deg - 1.0;
-        let gain_limit = 1.1 / crit.min_gain_margin;
+        let gain_limit_sqr = (1.1 / crit.min_gain_margin).powi(2);
         for pair in l.windows(2) {
             let (a, b) = (pair[0], pair[1]);
-            let crosses = (a.norm() > 1.0) != (b.norm() > 1.0);
+            let crosses = (a.norm_sqr() > 1.0) != (b.norm_sqr() > 1.0);
             if crosses
                 && distance_to_minus_one_deg(a) < pm_limit
                 && distance_to_minus_one_deg(b) < pm_limit
             {
-                return false;
+                return Err(Rejection::PhaseMargin);
             }
             // Phase crossover: the imaginary part changes sign on the negative real side.
             let flips = (a.im > 0.0) != (b.im > 0.0) && a.re < 0.0 && b.re < 0.0;
-            if flips && a.norm() > gain_limit && b.norm() > gain_limit {
-                return false;
+            if flips && a.norm_sqr() > gain_limit_sqr && b.norm_sqr() > gain_limit_sqr {
+                return Err(Rejection::GainMargin);
             }
         }
-        true
+        Ok(())
     }
 
     /// Margins and step metrics of `d`; `None` when it fails the criterion
     /// or cannot settle before `abort_after`.
     fn evaluate(&mut self, d: &Design, abort_after: f64) -> Option<Candidate> {
         self.evaluations += 1;
-        let gains = self.gains(d);
+        let at_wc = self.terms_at_crossover(d.crossover);
+        let gains = self.gains(d, &at_wc);
+        match self.check(d, &gains, &at_wc, abort_after) {
+            Ok(c) => Some(c),
+            Err(why) => {
+                self.rejections.count(why);
+                None
+            }
+        }
+    }
+
+    fn check(
+        &self,
+        d: &Design,
+        gains: &PidGains,
+        at_wc: &LoopTerms,
+        abort_after: f64,
+    ) -> Result<Candidate, Rejection> {
         if !(gains.kp.is_finite() && gains.kp > 0.0) {
-            return None;
+            return Err(Rejection::PhaseMargin);
         }
-        let crit = &self.crit;
-        let l = |w: f64| self.open_loop(&gains, w);
-        if distance_to_minus_one_deg(l(d.crossover)) < crit.min_phase_margin_deg {
-            return None;
+        let (crit, h) = (&self.crit, self.h);
+        if distance_to_minus_one_deg(at_wc.open_loop(gains, h)) < crit.min_phase_margin_deg {
+            return Err(Rejection::PhaseMargin);
         }
-        if !self.passes_on_grid(&gains) {
-            return None;
+        let on_grid: Vec<Complex<f64>> = self.terms.iter().map(|t| t.open_loop(gains, h)).collect();
+        self.passes_on_grid(&on_grid)?;
+        let between = |w: f64| LoopTerms::new(&self.plant, w).open_loop(gains, h);
+        let mut worst_pm = (f64::INFINITY, d.crossover);
+        for w in freq::gain_crossovers_on(&self.grid, &on_grid, between) {
+            let pm = distance_to_minus_one_deg(between(w));
+            if pm < crit.min_phase_margin_deg {
+                return Err(Rejection::PhaseMargin);
+            }
+            if pm < worst_pm.0 {
+                worst_pm = (pm, w);
+            }
         }
-        let m: Margins = freq::margins(&|s: Complex<f64>| l(s.im), &self.grid);
-        let (pm, w_pm) = m
-            .gain_crossovers
-            .iter()
-            .map(|&w| (distance_to_minus_one_deg(l(w)), w))
-            .fold(
-                (f64::INFINITY, d.crossover),
-                |a, b| if b.0 < a.0 { b } else { a },
-            );
-        if pm < crit.min_phase_margin_deg {
-            return None;
+        // Smallest 1/|L|, and the phase crossover closest to |L| = 1
+        // (what freq::margins reports).
+        let (mut worst_gm, mut closest) = (f64::INFINITY, None::<(f64, f64)>);
+        for w in freq::phase_crossovers_on(&self.grid, &on_grid, between) {
+            let gm = 1.0 / between(w).norm();
+            if gm < crit.min_gain_margin {
+                return Err(Rejection::GainMargin);
+            }
+            worst_gm = worst_gm.min(gm);
+            if closest.is_none_or(|(g, _)| gm.ln().abs() < g.ln().abs()) {
+                closest = Some((gm, w));
+            }
         }
-        let worst_gm = m
-            .phase_crossovers
-            .iter()
-            .map(|&w| 1.0 / l(w).norm())
-            .fold(f64::INFINITY, f64::min);
-        if worst_gm < crit.min_gain_margin {
-            return None;
-        }
-        let lp = DelayedLoop::new(&self.plant, gains.realisation(self.h));
+        let lp = DelayedLoop::new(&self.plant, gains.realisation(h));
         let opt = StepOptions {
             band: crit.band,
             abort_after,
             max_overshoot: crit.max_overshoot,
             t_cap: crit.t_cap,
         };
-        let st = match lp.step_metrics(&opt) {
-            Ok(s) => s,
-            Err(StepAbort::Slower | StepAbort::Overshoot | StepAbort::Unstable) => return None,
+        let st = lp.step_metrics(&opt).map_err(|e| match e {
+            StepAbort::Slower => Rejection::Slower,
+            StepAbort::Overshoot => Rejection::Overshoot,
+            StepAbort::Unstable => Rejection::Unstable,
+        })?;
+        let settling_time = match (st.proven, st.settling_time) {
+            (true, Some(t)) => t,
+            _ => return Err(Rejection::Unproven),
         };
-        if !st.proven {
-            return None;
-        }
-        Some(Candidate {
+        Ok(Candidate {
             design: *d,
-            gains,
+            gains: *gains,
             margins: LoopMargins {
-                phase_margin_deg: pm,
-                gain_crossover: w_pm,
+                phase_margin_deg: worst_pm.0,
+                gain_crossover: worst_pm.1,
                 gain_margin: worst_gm,
-                phase_crossover: m.phase_crossover,
+                phase_crossover: closest.map(|c| c.1),
             },
-            settling_time: st.settling_time?,
+            settling_time,
             overshoot: st.overshoot,
         })
     }
@@ -425,7 +554,7 @@ pub fn tune_sampled(sp: SampledPlant, crit: &Criterion) -> Result<Tuning, TuneEr
             }
         }
     }
-    let mut best = best.ok_or(TuneError::NoFeasibleDesign)?;
+    let mut best = best.ok_or(TuneError::NoFeasibleDesign(pb.rejections, *crit))?;
 
     // Compass search in (ln w_c, ln a_i, ln b_d): try both directions of
     // each axis, moving on every improvement, until no move improves; then
@@ -503,6 +632,28 @@ mod tests {
         assert!(t.gains.ki > 0.0 && t.gains.kp > 0.0);
         // Far faster than the open loop's ln(50)/a = 0.2 s.
         assert!(t.settling_time < 0.05, "{t:?}");
+    }
+
+    #[test]
+    fn an_impossible_criterion_is_refused_with_the_reason() {
+        // No loop on this plant has 179 deg of phase margin at its crossover.
+        let g = Tf::new(Poly::constant(20.0), Poly::new(vec![20.0, 1.0]));
+        let crit = Criterion {
+            min_phase_margin_deg: 179.0,
+            ..Criterion::default()
+        };
+        let Err(TuneError::NoFeasibleDesign(r, c)) = tune_with(&g, 1e-3, &crit) else {
+            panic!("a design passed 179 deg");
+        };
+        assert_eq!(c, crit);
+        // The whole grid, 24 crossovers x 10 integral ratios x 7 derivative ratios.
+        assert_eq!(r.total(), 1680);
+        assert_eq!(r.phase_margin, 1680);
+        let text = TuneError::NoFeasibleDesign(r, c).to_string();
+        assert!(
+            text.contains("179 deg") && text.contains("1680 have a phase margin below 179 deg"),
+            "{text}"
+        );
     }
 
     #[test]

@@ -131,28 +131,36 @@ macro_rules! tuned_pid_variables {
                 .describe("Controller period the gains are tuned for; use the master's communication step"),
             $crate::real_out!($m, "proportional_gain_used", 400, $kp, |m: &$m| m.$($t).+ .gains.kp)
                 .calculated()
+                .searched()
                 .describe("K_p in use"),
             $crate::real_out!($m, "integral_gain_used", 401, $ki, |m: &$m| m.$($t).+ .gains.ki)
                 .calculated()
+                .searched()
                 .describe("K_i in use"),
             $crate::real_out!($m, "derivative_gain_used", 402, $kd, |m: &$m| m.$($t).+ .gains.kd)
                 .calculated()
+                .searched()
                 .describe("K_d in use"),
             $crate::real_out!($m, "derivative_filter_time_used", 403, $crate::units::SECOND, |m: &$m| m.$($t).+ .gains.tf)
                 .calculated()
+                .searched()
                 .describe("T_f in use"),
             $crate::real_out!($m, "phase_margin", 404, $crate::units::RADIAN, |m: &$m| m.$($t).+ .phase_margin_deg.to_radians())
                 .calculated()
+                .searched()
                 .display("deg")
                 .describe("Phase margin of the tuned sampled loop on the controller's model (NaN when auto_tune is off)"),
             $crate::real_out!($m, "gain_margin", 405, $crate::units::ONE, |m: &$m| m.$($t).+ .gain_margin)
                 .calculated()
+                .searched()
                 .describe("Gain margin 1/|L| at the phase crossover of the tuned loop (inf if none, NaN when auto_tune is off)"),
             $crate::real_out!($m, "crossover_frequency", 406, $crate::units::RADIAN_PER_SECOND, |m: &$m| m.$($t).+ .crossover)
                 .calculated()
+                .searched()
                 .describe("Gain crossover of the tuned loop"),
             $crate::real_out!($m, "predicted_settling_time", 407, $crate::units::SECOND, |m: &$m| m.$($t).+ .settling_time)
                 .calculated()
+                .searched()
                 .display("ms")
                 .describe("2 % settling time of the tuned linear loop's step response"),
         ]

@@ -69,6 +69,9 @@ pub struct Variable<M> {
     pub variability: Variability,
     pub description: &'static str,
     pub kind: Kind<M>,
+    /// Chosen by a discrete search over the parameters (auto-tuned gains):
+    /// its initial value depends on every parameter (see [`Self::searched`]).
+    pub searched: bool,
 }
 
 /// FMI base type of a variable, as get/set functions see it.
@@ -100,6 +103,7 @@ impl<M> Variable<M> {
             variability: Variability::Continuous,
             description: "",
             kind,
+            searched: false,
         }
     }
 
@@ -226,6 +230,15 @@ impl<M> Variable<M> {
     pub const fn calculated(mut self) -> Self {
         self.causality = Causality::CalculatedParameter;
         self.variability = Variability::Fixed;
+        self
+    }
+
+    /// A value picked by a search (the best of many candidate designs): it
+    /// jumps from one design to another as parameters change, so perturbing
+    /// one parameter at a time cannot show what it depends on. Its initial
+    /// unknown then lists every parameter.
+    pub const fn searched(mut self) -> Self {
+        self.searched = true;
         self
     }
 

@@ -2,7 +2,8 @@
 //! computes its outputs in doStep or at initialisation, never in fmi2GetXXX.
 //! Initial unknowns' dependencies are found by perturbing each known
 //! (parameter or input) and re-running the model's initialisation, so they
-//! cannot drift from the equations.
+//! cannot drift from the equations. Values chosen by a search
+//! ([`crate::fmi2::Variable::searched`]) depend on every parameter.
 
 use super::schema::{ModelStructure, Unknown, Unknowns};
 use crate::fmi2::instance::Simulation;
@@ -123,7 +124,12 @@ pub fn initial_dependencies<M: FmuModel>() -> Vec<(usize, Vec<usize>)> {
             }
         }
     }
-    for d in &mut deps {
+    for (d, &u) in deps.iter_mut().zip(&unknowns) {
+        if vars[u].searched {
+            *d = (0..vars.len())
+                .filter(|&k| vars[k].causality == Causality::Parameter)
+                .collect();
+        }
         d.sort_unstable();
     }
     unknowns.into_iter().zip(deps).collect()
