@@ -63,12 +63,15 @@ def main() -> int:
 
     def runner():
         r = subprocess.run(cmd, check=True, capture_output=True, text=True)
-        inner.append(float(re.search(r" in ([0-9.]+) s;", r.stderr).group(1)))
+        # "... in T ms (loading L ms, initialisation I ms, steps S ms); ..."
+        m = re.search(r" in ([0-9.]+) ms \(loading ([0-9.]+) ms, initialisation ([0-9.]+) ms, "
+                      r"steps ([0-9.]+) ms\)", r.stderr)
+        inner.append(tuple(float(x) for x in m.groups()))
         return np.loadtxt(tmp, delimiter=",", skiprows=1)
 
     wall_b, data = median_of(runner)
     e_b = err(data[::10, 1])
-    inner_b = statistics.median(inner)
+    inner_b = [statistics.median(x[i] for x in inner) for i in range(4)]
 
     results_c = {}
     for method in ("RK45", "LSODA", "Radau"):
@@ -84,7 +87,8 @@ def main() -> int:
     print(f"(a) FMU via fmpy, h 0.1 ms      : {wall_a * 1e3:8.1f} ms  error {e_a:.1e}  "
           f"ratio to (b) {wall_a / wall_b:6.2f}")
     print(f"(b) FMU via actuator-fmus run   : {wall_b * 1e3:8.1f} ms  error {e_b:.1e}  "
-          f"(process start, unzip and load included; the runner's own loop report: {inner_b:.2f} s)")
+          f"(whole process; the runner reports {inner_b[0]:.1f} ms = loading {inner_b[1]:.1f} + "
+          f"initialisation {inner_b[2]:.1f} + steps {inner_b[3]:.1f})")
     for method, (rtol, wall, e) in results_c.items():
         print(f"(c) scipy solve_ivp {method:<5} rtol {rtol:.0e}: {wall * 1e3:8.1f} ms  error {e:.1e}  "
               f"ratio to (b) {wall / wall_b:6.2f}, to (a) {wall / wall_a:6.2f}"

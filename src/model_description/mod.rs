@@ -6,6 +6,7 @@ mod schema;
 mod structure;
 
 use std::collections::BTreeSet;
+use std::sync::Mutex;
 
 use crate::fmi2::logger::CATEGORIES;
 use crate::fmi2::{Causality, FmuModel, Kind, Variability, Variable};
@@ -259,13 +260,23 @@ fn description_without_guid<M: FmuModel>() -> FmiModelDescription {
     }
 }
 
-/// The model's GUID: a name-based UUID of its declaration.
+/// The model's GUID: a name-based UUID of its declaration. Computed once
+/// per model and process (it serialises the whole declaration, ~0.1 ms,
+/// which every fmi2Instantiate would otherwise pay).
 pub fn guid<M: FmuModel>() -> String {
+    static GUIDS: Mutex<Vec<(&str, &str)>> = Mutex::new(Vec::new());
+    let mut known = GUIDS.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, g)) = known.iter().find(|(name, _)| *name == M::NAME) {
+        return g.to_string();
+    }
     let xml = schema::to_xml(&description_without_guid::<M>());
-    format!(
+    let g = format!(
         "{{{}}}",
         uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, xml.as_bytes())
-    )
+    );
+    // One small string per model type for the life of the process.
+    known.push((M::NAME, Box::leak(g.clone().into_boxed_str())));
+    g
 }
 
 /// The complete modelDescription.xml text.

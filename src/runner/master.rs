@@ -48,7 +48,10 @@ pub struct Probe {
 pub struct Stats {
     pub steps: usize,
     pub rows: usize,
-    pub wall: Duration,
+    /// Setup, parameters and initialisation (where the controllers tune).
+    pub initialisation: Duration,
+    /// The steps, exchanges and recording.
+    pub stepping: Duration,
 }
 
 /// A run that has not finished after this long shows a progress bar (when
@@ -106,6 +109,7 @@ pub fn simulate(
     for s in &mut sys.slaves {
         s.exit_initialization(plan.start)?;
     }
+    let initialisation = started.elapsed();
     let header: Vec<&str> = std::iter::once("time")
         .chain(probes.iter().map(|p| p.header.as_str()))
         .collect();
@@ -156,7 +160,8 @@ pub fn simulate(
     Ok(Stats {
         steps: n,
         rows: n + 1,
-        wall: started.elapsed(),
+        initialisation,
+        stepping: started.elapsed() - initialisation,
     })
 }
 

@@ -27,7 +27,9 @@ use master::{Order, Plan, Probe};
 
 pub fn run(args: &RunArgs) -> Result<()> {
     fmu_log::install();
+    let loading = std::time::Instant::now();
     let mut sys = system::load(&args.file)?;
+    let loading = loading.elapsed();
     for text in &args.set {
         sys.add_override(text)?;
     }
@@ -50,15 +52,20 @@ pub fn run(args: &RunArgs) -> Result<()> {
         .as_ref()
         .map(|p| format!(", wrote {}", p.display()))
         .unwrap_or_default();
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
     eprintln!(
-        "{}: {} steps of {} s from {} to {} s ({order}, {} FMU instances) in {:.2} s; {} rows of {} variable(s){dest}",
+        "{}: {} steps of {} s from {} to {} s ({order}, {} FMU instances) in {:.1} ms \
+         (loading {:.1} ms, initialisation {:.1} ms, steps {:.1} ms); {} rows of {} variable(s){dest}",
         sys.name,
         stats.steps,
         plan.step,
         plan.start,
         plan.stop,
         sys.slaves.len(),
-        stats.wall.as_secs_f64(),
+        ms(loading + stats.initialisation + stats.stepping),
+        ms(loading),
+        ms(stats.initialisation),
+        ms(stats.stepping),
         stats.rows,
         probes.len()
     );
