@@ -79,8 +79,17 @@ fn concurrent_equals_sequential<M: FmuModel>() {
     assert_ne!(sequential[0], sequential[99], "{}", M::NAME);
 }
 
+/// The memory test reads the whole process's resident size: the threaded
+/// test must not allocate beside it (cargo runs a file's tests in parallel).
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn alone() -> std::sync::MutexGuard<'static, ()> {
+    ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 #[test]
 fn hundred_instances_on_four_threads_match_sequential_runs() {
+    let _alone = alone();
     concurrent_equals_sequential::<HydraulicActuator>();
     concurrent_equals_sequential::<ElectricActuator>();
     concurrent_equals_sequential::<HydraulicForceController>();
@@ -153,6 +162,7 @@ fn ten_thousand_instantiate_free_cycles_do_not_grow_memory() {
         );
         assert!(grown < 2048, "{}: grew {grown} KiB", M::NAME);
     }
+    let _alone = alone();
     check::<HydraulicActuator>();
     check::<ElectricActuator>();
     check::<SeaPlant>();
