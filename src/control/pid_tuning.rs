@@ -359,7 +359,7 @@ impl Problem {
         }
     }
 
-    /// Pre-screen on the grid values `l`: false when some gain crossover has
+    /// Pre-screen on the grid values `l`: refused when some gain crossover has
     /// both neighbouring grid points more than 1 deg short of the phase
     /// margin, or some phase crossover both neighbours 10 % above the gain
     /// limit (the exact margins follow for the designs that pass).
@@ -408,6 +408,7 @@ impl Problem {
         abort_after: f64,
     ) -> Result<Candidate, Rejection> {
         if !(gains.kp.is_finite() && gains.kp > 0.0) {
+            // No finite gain makes w_c a crossover: no margin to speak of.
             return Err(Rejection::PhaseMargin);
         }
         let (crit, h) = (&self.crit, self.h);
