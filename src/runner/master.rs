@@ -81,6 +81,19 @@ fn record(sys: &mut System, probes: &[Probe], time: f64, out: &mut dyn Write) ->
     Ok(())
 }
 
+/// "NAME [=====>    ] 120/1000 steps, 3s left" on `target`.
+pub fn progress_bar(len: u64, unit: &str, target: ProgressDrawTarget) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(len), target);
+    bar.set_style(
+        ProgressStyle::with_template(&format!(
+            "{{msg}} [{{wide_bar}}] {{pos}}/{{len}} {unit}, {{eta}} left"
+        ))
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar
+}
+
 pub fn simulate(
     sys: &mut System,
     plan: &Plan,
@@ -118,12 +131,7 @@ pub fn simulate(
     record(sys, probes, plan.start, out)?;
 
     let n = plan.steps();
-    let bar = ProgressBar::with_draw_target(Some(n as u64), ProgressDrawTarget::hidden());
-    bar.set_style(
-        ProgressStyle::with_template("{msg} [{wide_bar}] {pos}/{len} steps, {eta} left")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
+    let bar = progress_bar(n as u64, "steps", ProgressDrawTarget::hidden());
     bar.set_message(sys.name.clone());
     let mut shown = false;
     for k in 0..n {

@@ -231,6 +231,13 @@ pub fn run_grid(args: &SweepArgs, threads: usize) -> Result<Vec<Summary>> {
     let results: Mutex<Vec<Option<Result<Summary>>>> =
         Mutex::new((0..points.len()).map(|_| None).collect());
     let next = AtomicUsize::new(0);
+    // Drawn only when stderr is a terminal (indicatif hides it otherwise).
+    let bar = super::master::progress_bar(
+        points.len() as u64,
+        "runs",
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    bar.set_message("sweep");
     std::thread::scope(|s| {
         for _ in 0..threads.max(1) {
             s.spawn(|| loop {
@@ -240,9 +247,11 @@ pub fn run_grid(args: &SweepArgs, threads: usize) -> Result<Vec<Summary>> {
                     .map(|f| summarise(g, m, &f, args.amplitude, args.step))
                     .with_context(|| format!("run compensation_gain={g}, load_mass={m}"));
                 results.lock().unwrap()[i] = Some(r);
+                bar.inc(1);
             });
         }
     });
+    bar.finish_and_clear();
     results
         .into_inner()
         .unwrap()
