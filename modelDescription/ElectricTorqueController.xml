@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ElectricTorqueController" guid="{bd943e63-d375-5a22-8870-c2b6a4b66d88}" description="Torque PID with load motion compensation for a geared DC motor, auto-tuned (seed 000, H(11))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ElectricTorqueController" guid="{e9246491-3095-5eda-9942-4cd3ceb3f244}" description="Torque PID with load motion compensation for a geared DC motor, auto-tuned (seed 000, H(11))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ElectricTorqueController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -201,7 +201,10 @@
     <ScalarVariable name="phase_margin" valueReference="404" description="Phase margin of the tuned sampled loop on the controller's model (NaN when auto_tune is off)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Angle" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="gain_margin" valueReference="405" description="Gain margin 1/|L| at the phase crossover of the tuned loop (inf if none, NaN when auto_tune is off)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="gain_margin" valueReference="405" description="Gain margin of the tuned loop: smallest 1/|L| at its phase crossovers below |L| = 1 (inf if none, NaN when auto_tune is off)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Dimensionless" unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_reduction_margin" valueReference="408" description="Factor by which the loop gain may fall before a conditionally stable tuned loop goes unstable: |L| at its phase crossovers above |L| = 1 (a load spring makes them; inf if none, NaN when auto_tune is off)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Dimensionless" unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="crossover_frequency" valueReference="406" description="Gain crossover of the tuned loop" causality="calculatedParameter" variability="fixed" initial="calculated">
@@ -217,8 +220,8 @@
       <Unknown index="5" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="4" dependencies="1 2 3"/>
-      <Unknown index="5" dependencies="3"/>
+      <Unknown index="4" dependencies="1 2 3 8 9 10 11 12 13 14 16 17 18 19 24"/>
+      <Unknown index="5" dependencies="3 8 11 12 13 14 18"/>
       <Unknown index="25" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="26" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="27" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
@@ -227,6 +230,7 @@
       <Unknown index="30" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="31" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
       <Unknown index="32" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
+      <Unknown index="33" dependencies="6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

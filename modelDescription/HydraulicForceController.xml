@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicForceController" guid="{da35ab73-fa7e-5b80-8097-3f872b18b61a}" description="Force PID with load motion compensation for a valve-controlled cylinder, auto-tuned (seed 000, H(10))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicForceController" guid="{c9673c01-5214-5c08-8e9d-5d9aadca3f23}" description="Force PID with load motion compensation for a valve-controlled cylinder, auto-tuned (seed 000, H(10))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicForceController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -234,7 +234,10 @@
     <ScalarVariable name="phase_margin" valueReference="404" description="Phase margin of the tuned sampled loop on the controller's model (NaN when auto_tune is off)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Angle" unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="gain_margin" valueReference="405" description="Gain margin 1/|L| at the phase crossover of the tuned loop (inf if none, NaN when auto_tune is off)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="gain_margin" valueReference="405" description="Gain margin of the tuned loop: smallest 1/|L| at its phase crossovers below |L| = 1 (inf if none, NaN when auto_tune is off)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Dimensionless" unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_reduction_margin" valueReference="408" description="Factor by which the loop gain may fall before a conditionally stable tuned loop goes unstable: |L| at its phase crossovers above |L| = 1 (a load spring makes them; inf if none, NaN when auto_tune is off)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Dimensionless" unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="crossover_frequency" valueReference="406" description="Gain crossover of the tuned loop" causality="calculatedParameter" variability="fixed" initial="calculated">
@@ -250,8 +253,8 @@
       <Unknown index="8" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7" dependencies="1 2 4"/>
-      <Unknown index="8" dependencies="4"/>
+      <Unknown index="7" dependencies="1 2 3 4 5 6 9 10 11 12 13 14 15 17 18 19 20 21 22 24 25 26 27 32"/>
+      <Unknown index="8" dependencies="3 4 5 6 9 10 11 12 13 15 17 18 26"/>
       <Unknown index="33" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="34" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="35" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
@@ -260,6 +263,7 @@
       <Unknown index="38" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="39" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
       <Unknown index="40" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
+      <Unknown index="41" dependencies="9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

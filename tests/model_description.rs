@@ -195,7 +195,7 @@ fn tuned_gains_list_every_parameter_because_the_search_jumps() {
         .collect();
     let deps = actuator_fmus::model_description::initial_dependencies::<HydraulicForceController>();
     let searched: Vec<_> = deps.iter().filter(|(i, _)| vars[*i].searched).collect();
-    assert_eq!(searched.len(), 8, "the eight tuned values");
+    assert_eq!(searched.len(), 9, "the nine tuned values");
     for (i, d) in searched {
         assert_eq!(d, &parameters, "{}", vars[*i].name);
     }

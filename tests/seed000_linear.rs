@@ -10,7 +10,7 @@ mod common;
 
 use actuator_fmus::analysis::electric_linear::{self, Compensation, Placement};
 use actuator_fmus::analysis::hydraulic_linear::{linearise, OperatingPoint};
-use actuator_fmus::analysis::sampled::SampledPlant;
+use actuator_fmus::analysis::sampled::{DelayedLoop, SampledPlant};
 use actuator_fmus::analysis::step::{settling_time, step_response, StateSpace};
 use actuator_fmus::analysis::tf::Tf;
 use actuator_fmus::control::pid::{Pid, PidGains};
@@ -580,5 +580,44 @@ fn tuned_electric_loops_are_stable_with_60_deg_and_compensation_is_5x_faster() {
             u >= 5.0 * ideal && u >= 5.0 * sampled,
             "h = {h}: {u} vs {ideal}, {sampled}"
         );
+    }
+}
+
+#[test]
+fn a_load_spring_tunes_and_the_poles_confirm_its_gain_reduction_margin() {
+    // A spring makes the force integrate the valve flow: with the PID's
+    // integrator L has a phase near -180 deg at low frequency where |L| >> 1.
+    // The tuner accepts that conditional stability when the loop gain can
+    // fall by at least 2 before it goes unstable; the closed-loop eigenvalues
+    // (not the frequency response the margin came from) must show that limit.
+    let h = 1e-4;
+    for k in [1.0, 100.0, 1e4] {
+        let mut p = hydraulic_defaults();
+        p.load_stiffness = k;
+        let sp = actuator_fmus::control::load_compensation::hydraulic_loop(&p, 1.0, h).unwrap();
+        let t = tune_sampled(sp.clone(), &Criterion::default()).unwrap();
+        let m = t.margins;
+        assert!(
+            m.phase_margin_deg >= 60.0 && m.gain_margin >= 2.0,
+            "{k} N/m: {m:?}"
+        );
+        let reduction = m.gain_reduction_margin;
+        assert!(reduction.is_finite() && reduction >= 2.0, "{k} N/m: {m:?}");
+        let largest_pole = |scale: f64| {
+            let g = PidGains {
+                kp: t.gains.kp * scale,
+                ki: t.gains.ki * scale,
+                kd: t.gains.kd * scale,
+                tf: t.gains.tf,
+            };
+            let poles = DelayedLoop::new(&sp, g.realisation(h)).poles().unwrap();
+            poles.iter().map(|z| z.norm()).fold(0.0, f64::max)
+        };
+        assert!(largest_pole(1.0) < 1.0);
+        assert!(largest_pole(1.0 / (0.9 * reduction)) < 1.0, "{k} N/m");
+        assert!(largest_pole(1.0 / (1.1 * reduction)) > 1.0, "{k} N/m");
+        // And up: the gain margin is where the loop goes unstable the other way.
+        assert!(largest_pole(0.9 * m.gain_margin) < 1.0, "{k} N/m");
+        assert!(largest_pole(1.1 * m.gain_margin) > 1.0, "{k} N/m");
     }
 }

@@ -170,7 +170,8 @@ def force_step(kind: str, dist: str, amplitude: float, ctrl_params=None, plant_p
     try:
         ctrl = loop.slaves["ctrl"]
         figures = {n: ctrl.get(n) for n in ("proportional_gain_used", "integral_gain_used", "derivative_gain_used",
-                                            "derivative_filter_time_used", "phase_margin", "predicted_settling_time")}
+                                            "derivative_filter_time_used", "phase_margin", "predicted_settling_time",
+                                            "gain_margin", "gain_reduction_margin")}
         r = loop.run(t_end, h, [("plant", meas)])
     finally:
         loop.free()

@@ -31,8 +31,13 @@
 //!    0 < w < pi/h, the margin being the angle between L and -1,
 //!    180 - |arg L| (a crossover with phase lead is as far from -1 as its
 //!    lead allows);
-//! 3. |L| <= 1/2 at every phase crossover (gain margin >= 6 dB, and no
-//!    conditional stability);
+//! 3. 6 dB of gain margin whichever way the gain moves: |L| <= 1/2 or
+//!    |L| >= 2 at every phase crossover. A plant with an integrator (the
+//!    force of a load spring integrates the valve flow) and the PID's own
+//!    integrator give L a phase near -180 deg at low frequency, where
+//!    |L| >> 1: the loop is conditionally stable, it would go unstable if
+//!    the gain fell by that |L| (the gain reduction margin, often 40 dB);
+//!    ruling such loops out would leave no design for any load spring;
 //! 4. overshoot <= 5 % ("non-oscillatory", "little overshoot");
 //! 5. integral action kept: 1e-3 <= a_i <= 25 (the PI zero at most 25
 //!    times below the crossover, so that the integrator removes the
@@ -131,8 +136,14 @@ pub struct LoopMargins {
     pub phase_margin_deg: f64,
     /// The gain crossover where it occurs [rad/s].
     pub gain_crossover: f64,
-    /// Smallest 1/|L| over the phase crossovers (infinite if none).
+    /// Smallest 1/|L| over the phase crossovers where |L| < 1: the gain
+    /// increase that destabilises (infinite if none).
     pub gain_margin: f64,
+    /// Smallest |L| over the phase crossovers where |L| > 1: the gain
+    /// reduction that destabilises a conditionally stable loop (infinite
+    /// if none).
+    pub gain_reduction_margin: f64,
+    /// The phase crossover closest to |L| = 1.
     pub phase_crossover: Option<f64>,
 }
 
@@ -361,12 +372,14 @@ impl Problem {
 
     /// Pre-screen on the grid values `l`: refused when some gain crossover has
     /// both neighbouring grid points more than 1 deg short of the phase
-    /// margin, or some phase crossover both neighbours 10 % above the gain
-    /// limit (the exact margins follow for the designs that pass).
+    /// margin, or some phase crossover both neighbours 10 % inside the gain
+    /// limits (the exact margins follow for the designs that pass).
     fn passes_on_grid(&self, l: &[Complex<f64>]) -> Result<(), Rejection> {
         let crit = &self.crit;
         let pm_limit = crit.min_phase_margin_deg - 1.0;
+        // |L| between these at both neighbours of a phase crossover: too close to -1.
         let gain_limit_sqr = (1.1 / crit.min_gain_margin).powi(2);
+        let hi_sqr = (crit.min_gain_margin / 1.1).powi(2);
         for pair in l.windows(2) {
             let (a, b) = (pair[0], pair[1]);
             let crosses = (a.norm_sqr() > 1.0) != (b.norm_sqr() > 1.0);
@@ -378,7 +391,8 @@ impl Problem {
             }
             // Phase crossover: the imaginary part changes sign on the negative real side.
             let flips = (a.im > 0.0) != (b.im > 0.0) && a.re < 0.0 && b.re < 0.0;
-            if flips && a.norm_sqr() > gain_limit_sqr && b.norm_sqr() > gain_limit_sqr {
+            let inside = |x: Complex<f64>| x.norm_sqr() > gain_limit_sqr && x.norm_sqr() < hi_sqr;
+            if flips && inside(a) && inside(b) {
                 return Err(Rejection::GainMargin);
             }
         }
@@ -428,17 +442,23 @@ impl Problem {
                 worst_pm = (pm, w);
             }
         }
-        // Smallest 1/|L|, and the phase crossover closest to |L| = 1
-        // (what freq::margins reports).
-        let (mut worst_gm, mut closest) = (f64::INFINITY, None::<(f64, f64)>);
+        // Gain margins up and down, and the phase crossover closest to
+        // |L| = 1 (what freq::margins reports).
+        let (mut up, mut down) = (f64::INFINITY, f64::INFINITY);
+        let mut closest = None::<(f64, f64)>;
         for w in freq::phase_crossovers_on(&self.grid, &on_grid, between) {
-            let gm = 1.0 / between(w).norm();
-            if gm < crit.min_gain_margin {
+            let mag = between(w).norm();
+            let margin = if mag < 1.0 { 1.0 / mag } else { mag };
+            if margin < crit.min_gain_margin {
                 return Err(Rejection::GainMargin);
             }
-            worst_gm = worst_gm.min(gm);
-            if closest.is_none_or(|(g, _)| gm.ln().abs() < g.ln().abs()) {
-                closest = Some((gm, w));
+            if mag < 1.0 {
+                up = up.min(margin);
+            } else {
+                down = down.min(margin);
+            }
+            if closest.is_none_or(|(m, _)| margin < m) {
+                closest = Some((margin, w));
             }
         }
         let lp = DelayedLoop::new(&self.plant, gains.realisation(h));
@@ -463,7 +483,8 @@ impl Problem {
             margins: LoopMargins {
                 phase_margin_deg: worst_pm.0,
                 gain_crossover: worst_pm.1,
-                gain_margin: worst_gm,
+                gain_margin: up,
+                gain_reduction_margin: down,
                 phase_crossover: closest.map(|c| c.1),
             },
             settling_time,

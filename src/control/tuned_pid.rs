@@ -22,6 +22,7 @@ pub struct TunedPid {
     pub gains: PidGains,
     pub phase_margin_deg: f64,
     pub gain_margin: f64,
+    pub gain_reduction_margin: f64,
     pub crossover: f64,
     pub settling_time: f64,
     pub pid: Pid,
@@ -41,12 +42,14 @@ impl TunedPid {
             self.gains = t.gains;
             self.phase_margin_deg = t.margins.phase_margin_deg;
             self.gain_margin = t.margins.gain_margin;
+            self.gain_reduction_margin = t.margins.gain_reduction_margin;
             self.crossover = t.margins.gain_crossover;
             self.settling_time = t.settling_time;
         } else {
             self.gains = self.manual;
             self.phase_margin_deg = f64::NAN;
             self.gain_margin = f64::NAN;
+            self.gain_reduction_margin = f64::NAN;
             self.crossover = f64::NAN;
             self.settling_time = f64::NAN;
         }
@@ -90,7 +93,7 @@ impl TunedPid {
 }
 
 /// The variables every tuned-PID controller declares: settings (value
-/// references 300-306) and what was used (400-407), with the gains' units.
+/// references 300-306) and what was used (400-408), with the gains' units.
 /// `tuned_pid_variables!(Model, path.to.tuned_pid, KP_UNIT, KI_UNIT, KD_UNIT)`.
 #[macro_export]
 macro_rules! tuned_pid_variables {
@@ -153,7 +156,11 @@ macro_rules! tuned_pid_variables {
             $crate::real_out!($m, "gain_margin", 405, $crate::units::ONE, |m: &$m| m.$($t).+ .gain_margin)
                 .calculated()
                 .searched()
-                .describe("Gain margin 1/|L| at the phase crossover of the tuned loop (inf if none, NaN when auto_tune is off)"),
+                .describe("Gain margin of the tuned loop: smallest 1/|L| at its phase crossovers below |L| = 1 (inf if none, NaN when auto_tune is off)"),
+            $crate::real_out!($m, "gain_reduction_margin", 408, $crate::units::ONE, |m: &$m| m.$($t).+ .gain_reduction_margin)
+                .calculated()
+                .searched()
+                .describe("Factor by which the loop gain may fall before a conditionally stable tuned loop goes unstable: |L| at its phase crossovers above |L| = 1 (a load spring makes them; inf if none, NaN when auto_tune is off)"),
             $crate::real_out!($m, "crossover_frequency", 406, $crate::units::RADIAN_PER_SECOND, |m: &$m| m.$($t).+ .crossover)
                 .calculated()
                 .searched()

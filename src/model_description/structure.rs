@@ -66,12 +66,13 @@ fn perturbed<M: FmuModel>(base: &M, v: &Variable<M>) -> Vec<M> {
     out
 }
 
-/// Every Real known moved off its start value by a different amount (zeros
-/// become small, distinct values), so differences of knowns are not zero.
-fn generic_point<M: FmuModel>(start: &M) -> M {
+/// Every Real known (or only the inputs) moved off its start value by a
+/// different amount (zeros become small, distinct values), so differences
+/// of knowns are not zero.
+fn generic_point<M: FmuModel>(start: &M, inputs_only: bool) -> M {
     let mut m = start.clone();
     for (k, v) in M::variables().iter().enumerate() {
-        if !v.is_known_at_start() {
+        if !v.is_known_at_start() || (inputs_only && v.causality != Causality::Input) {
             continue;
         }
         if let Kind::Real {
@@ -103,8 +104,16 @@ pub fn initial_dependencies<M: FmuModel>() -> Vec<(usize, Vec<usize>)> {
     let mut deps = vec![Vec::new(); unknowns.len()];
     // A dependency can vanish at one point (a spring torque at zero
     // deflection does not change with the stiffness); a second, generic
-    // point catches those.
-    for base in [start.clone(), generic_point(&start)] {
+    // point catches those. Where moving every parameter makes a model
+    // refuse to initialise (an auto-tune that finds no design for a tiny
+    // load spring), moving only the inputs still gives a generic point.
+    let everything = generic_point(&start, false);
+    let second = if initial_values(&everything, &unknowns).is_some() {
+        everything
+    } else {
+        generic_point(&start, true)
+    };
+    for base in [start.clone(), second] {
         let Some(reference) = initial_values(&base, &unknowns) else {
             continue;
         };

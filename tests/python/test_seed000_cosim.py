@@ -21,8 +21,9 @@ HYD = dict(d_p=0.016, d_r=0.010, L=0.08, V0=1e-6, beta=1.3e9, p_s=16e6, p_t=0.0,
 ELE = dict(N=100.0, K_te=2.7e4, J_m=4e-5, B_m=1e-4, K_i=0.1, K_w=0.1, R=1.0, J_l=1.0, B_l=1.0)
 
 
-def hydraulic_models():
-    """(F/u, v/u, A_e/K_qe) at the E2 start point, valve opening P->A."""
+def hydraulic_models(K=0.0):
+    """(F/u, v/u, A_e/K_qe) at the E2 start point, valve opening P->A; a load
+    spring K [N/m] adds K/s to the load's impedance F/v."""
     p = HYD
     A_a = np.pi * p["d_p"] ** 2 / 4
     A_b = np.pi * (p["d_p"] ** 2 - p["d_r"] ** 2) / 4
@@ -35,11 +36,18 @@ def hydraulic_models():
     A_e = A_a * (V_b + alpha**2 * V_a) / (V_b + alpha * V_a)              # H(14)
     K_qe = (V_b * K_qa + alpha * V_a * K_qb) / (V_b + alpha * V_a)        # H(15)
     s = control.tf("s")
-    load = p["M"] * s + p["B"]
+    load = p["M"] * s + p["B"] + (K / s if K else 0)
     valve = p["w_v"] ** 2 / (s**2 + 2 * p["D_v"] * p["w_v"] * s + p["w_v"] ** 2)
     F_per_xs = K_th * K_qe * load / (s * load + K_th * A_e)               # H(5), K_pe = 0 (centred valve)
     F_per_u = valve * F_per_xs
-    return F_per_u, F_per_u / load, A_e / K_qe
+    if K:
+        F_per_u = control.minreal(F_per_u, verbose=False)
+    # With a spring the algebra leaves common factors s (load = M s + B + K/s)
+    # that would be hidden modes at z = 1 of the sampled loop: cancel them.
+    velocity = F_per_u / load
+    if K:
+        velocity = control.minreal(velocity, verbose=False)
+    return F_per_u, velocity, A_e / K_qe
 
 
 def electric_models():
@@ -100,6 +108,50 @@ def test_tuned_loops_have_60_degrees_by_python_control(kind, c):
     assert np.all(np.abs(poles) < 1), "closed loop unstable"
     assert pm >= 60.0 - 0.05
     assert abs(pm - np.degrees(fig["phase_margin"])) < 0.5
+
+
+@pytest.mark.parametrize("K", [100.0, 1e4])
+def test_a_load_spring_tunes_conditionally_stable_by_python_control(K):
+    """With a load spring the force integrates the valve flow; the tuned loop
+    is conditionally stable. python-control, on the linear model written out
+    here, must find the FMU's phase margin, and instability just beyond both
+    of its gain margins (up: gain_margin; down: gain_reduction_margin)."""
+    p = {"load_stiffness": K}
+    _, _, fig = force_step("hydraulic", str(DIST), 1.0, dict(p), dict(p), t_end=1e-3)
+    plant, velocity, k_fb = hydraulic_models(K)
+    L = sampled_loop(plant, velocity, k_fb, 1.0, fig, H)
+
+    def stable(scale):
+        return bool(np.all(np.abs(control.poles(control.feedback(scale * L, 1))) < 1))
+
+    up, down = fig["gain_margin"], fig["gain_reduction_margin"]
+    print(f"K = {K} N/m: PM {np.degrees(fig['phase_margin']):.2f} deg, gain margin {up:.3f}, reduction {down:.1f}")
+    assert 2.0 <= down < np.inf and up >= 2.0
+    assert stable(1.0)
+    assert stable(0.95 * up) and not stable(1.05 * up)
+    assert stable(1 / (0.95 * down)) and not stable(1 / (1.05 * down))
+    pm = independent_margin_deg(L, H)
+    assert pm >= 60.0 - 0.05 and abs(pm - np.degrees(fig["phase_margin"])) < 0.5
+
+
+def test_a_stiff_load_spring_cosimulates_to_its_static_deflection():
+    """100 N step against a 1e4 N/m spring: the force settles as the tuned
+    linear loop predicts and the piston comes to rest at x0 + F / K."""
+    from cosim import hydraulic_loop, step_input
+
+    K, F = 1e4, 100.0
+    loop = hydraulic_loop(str(DIST), {"load_stiffness": K}, {"load_stiffness": K})
+    loop.drive.append(step_input("ctrl", "force_reference", F, 0.0))
+    try:
+        predicted = loop.slaves["ctrl"].get("predicted_settling_time")
+        r = loop.run(1.0, H, [("plant", "force"), ("plant", "position")])
+    finally:
+        loop.free()
+    m = step_metrics(r["time"], r["plant.force"], 0.0, F)
+    print(f"settling {m['settling_time'] * 1e3:.1f} ms (predicted {predicted * 1e3:.1f} ms), "
+          f"position {r['plant.position'][-1] * 1e3:.3f} mm")
+    assert m["settling_time"] < 1.5 * predicted
+    assert abs(r["plant.position"][-1] - (HYD["x0"] + F / K)) < 2e-5
 
 
 def test_e2_hydraulic_force_step():
