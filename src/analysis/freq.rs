@@ -246,8 +246,9 @@ pub fn phase_margin_at(sys: &impl FreqResponse, wc: f64) -> f64 {
 
 /// Phase and gain margins of the open loop `sys` searched on the grid `w`.
 pub fn margins(sys: &impl FreqResponse, w: &[f64]) -> Margins {
-    let gc = gain_crossovers(sys, w);
-    let pc = phase_crossovers(sys, w);
+    let vals: Vec<_> = w.iter().map(|&x| sys.eval_jw(x)).collect();
+    let gc = gain_crossovers_on(w, &vals, |x| sys.eval_jw(x));
+    let pc = phase_crossovers_on(w, &vals, |x| sys.eval_jw(x));
     let mut m = Margins {
         phase_margin_deg: f64::INFINITY,
         gain_crossover: None,

@@ -184,18 +184,18 @@ impl fmt::Display for TuneError {
             TuneError::Plant(e) => write!(f, "plant model unusable for tuning: {e}"),
             TuneError::BadStep(h) => write!(f, "communication step {h} must be positive"),
             TuneError::NoFeasibleDesign(r, c) => {
+                let gm_db = 20.0 * c.min_gain_margin.log10();
                 write!(
                     f,
-                    "no PID design reaches {} deg phase margin, {:.1} dB gain margin and at most \
+                    "no PID design reaches {} deg phase margin, {gm_db:.1} dB gain margin and at most \
                      {} % overshoot on this loop: of {} designs tried",
                     c.min_phase_margin_deg,
-                    20.0 * c.min_gain_margin.log10(),
                     100.0 * c.max_overshoot,
                     r.total()
                 )?;
                 let reasons = [
                     (r.phase_margin, format!("have a phase margin below {} deg", c.min_phase_margin_deg)),
-                    (r.gain_margin, format!("have a gain margin below {:.1} dB", 20.0 * c.min_gain_margin.log10())),
+                    (r.gain_margin, format!("have a gain margin below {gm_db:.1} dB")),
                     (r.unstable, "give an unstable closed loop".to_string()),
                     (r.overshoot, format!("overshoot by more than {} %", 100.0 * c.max_overshoot)),
                     (

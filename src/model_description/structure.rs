@@ -107,16 +107,10 @@ pub fn initial_dependencies<M: FmuModel>() -> Vec<(usize, Vec<usize>)> {
     // point catches those. Where moving every parameter makes a model
     // refuse to initialise (an auto-tune that finds no design for a tiny
     // load spring), moving only the inputs still gives a generic point.
-    let everything = generic_point(&start, false);
-    let second = if initial_values(&everything, &unknowns).is_some() {
-        everything
-    } else {
-        generic_point(&start, true)
-    };
-    for base in [start.clone(), second] {
-        let Some(reference) = initial_values(&base, &unknowns) else {
-            continue;
-        };
+    let initialised = |m: M| initial_values(&m, &unknowns).map(|r| (m, r));
+    let second = initialised(generic_point(&start, false))
+        .or_else(|| initialised(generic_point(&start, true)));
+    for (base, reference) in initialised(start.clone()).into_iter().chain(second) {
         for (k, known) in vars.iter().enumerate() {
             if !known.is_known_at_start() {
                 continue;
