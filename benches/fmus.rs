@@ -76,7 +76,7 @@ fn bench_round_trip<M: FmuModel>(c: &mut Criterion, amplitude: f64) {
         componentEnvironment: null_mut(),
     };
     let name = CString::new("bench").unwrap();
-    let guid = CString::new(actuator_fmus::model_description::guid::<M>()).unwrap();
+    let guid = CString::new(M::GUID).unwrap();
     let res = CString::new("file:///tmp/").unwrap();
     let comp = unsafe {
         abi::instantiate::<M>(

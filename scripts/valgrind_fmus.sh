@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Memory check (issue 6, item 6): a full fmpy co-simulation of every packaged
-# FMU under valgrind memcheck. Python and numpy produce their own reports, so
-# only errors and definite leaks whose stack passes through the FMU's shared
-# library (binaries/linux64/<Name>.so) count. Prints one line per FMU and
-# exits 1 if any FMU has an error or a definite leak.
+# Memory check, for leaks and invalid memory use inside the FMUs: a full fmpy
+# co-simulation of every packaged FMU under valgrind memcheck. Python and
+# numpy produce their own reports, so only errors and definite leaks whose
+# stack passes through the FMU's shared library (binaries/linux64/<Name>.so)
+# count. Prints one line per FMU and exits 1 if any FMU has an error or a
+# definite leak.
 # Usage: scripts/valgrind_fmus.sh [Name ...]   (default: every dist/*.fmu)
 set -euo pipefail
 cd "$(dirname "$0")/.."

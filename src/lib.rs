@@ -1,26 +1,26 @@
-//! FMI 2.0 Co-Simulation FMUs for force, torque and impedance control of
-//! robot actuators, reproducing seed papers 000 (load motion compensation)
-//! and 002 (SEA impedance control).
+//! The actuator models of the FMU set: plant physics, their integrator,
+//! controllers and their design, linear analysis, and the FMU model types
+//! that bind them to variable declarations. Physics, control and analysis
+//! hold no FMI types; only `models` declares FMU variables, through the
+//! `fmi2-export` crate (re-exported as [`fmi2`]).
 //!
-//! * `fmi2`: the export runtime (state machine, checks, C ABI, FMU state)
-//! * `model_description`: modelDescription.xml from a model's declaration
-//! * `packaging`: .fmu archives with generated documentation
 //! * `physics`, `solver`: plant equations and their integrator
-//! * `models`: FMU model types binding physics to a declaration
-//! * `analysis`: polynomials, transfer functions with exact delays, margins,
-//!   step responses, and the SEA loop analysis of seed 002
-//! * `control`: controller design (critically damped SEA gains, seed 002)
 //! * `signals`: reference signals (step, ramp, sine, chirp, impulse)
+//! * `control`: controllers and their design (seed 000 PID tuning, the
+//!   critically damped SEA gains of seed 002) and the analysis of the
+//!   designed loops
+//! * `analysis`: polynomials, transfer functions with exact delays,
+//!   margins, step responses, sampled-data loops, seed 000's linear models
+//! * `models`: the FMU model types, and the registry of every FMU
+//! * `units`: the SI units the models declare
 
 pub mod analysis;
 pub mod control;
-pub mod fmi2;
-pub mod model_description;
 pub mod models;
-pub mod packaging;
 pub mod physics;
 pub mod signals;
 pub mod solver;
 pub mod units;
 
-pub use fmi_sys;
+pub use fmi2_export as fmi2;
+pub use fmi2_export::{export_fmu, fmi_sys, real_out, real_var};

@@ -1,32 +1,10 @@
 //! SI units used by the FMUs, with their base-unit exponents and the display
 //! units engineers expect. One table for every model description.
 
-/// A display unit: `display = factor * value + offset`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DisplayUnit {
-    pub name: &'static str,
-    pub factor: f64,
-    pub offset: f64,
-}
-
-/// An SI unit as FMI 2.0 `<Unit>` describes it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Unit {
-    /// Unit name as it appears in the `unit` attribute.
-    pub name: &'static str,
-    /// Physical quantity, used for the generated `<SimpleType>`.
-    pub quantity: &'static str,
-    /// Exponents of kg, m, s, A, K, mol, cd, rad.
-    pub exponents: [i8; 8],
-    pub display: &'static [DisplayUnit],
-}
+pub use fmi2_export::units::{DisplayUnit, Unit, NONE};
 
 const fn du(name: &'static str, factor: f64) -> DisplayUnit {
-    DisplayUnit {
-        name,
-        factor,
-        offset: 0.0,
-    }
+    DisplayUnit::scaled(name, factor)
 }
 
 const fn unit(
@@ -35,12 +13,7 @@ const fn unit(
     exponents: [i8; 8],
     display: &'static [DisplayUnit],
 ) -> Unit {
-    Unit {
-        name,
-        quantity,
-        exponents,
-        display,
-    }
+    Unit::new(name, quantity, exponents, display)
 }
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
@@ -130,24 +103,6 @@ pub const VOLT_SECOND_PER_RADIAN: Unit = unit(
     [1, 2, -2, -1, 0, 0, 0, -1],
     &[],
 );
-
-/// No unit at all: for a variable whose physical meaning is set by what a
-/// master connects it to (the output of `ReferenceSignal` may drive an angle,
-/// a force or a torque). The model description omits its `unit` and
-/// `declaredType`, so a unit-checking master accepts it on any input.
-pub const NONE: Unit = unit("", "", [0, 0, 0, 0, 0, 0, 0, 0], &[]);
-
-impl Unit {
-    /// True for [`NONE`].
-    pub fn is_none(&self) -> bool {
-        self.name.is_empty()
-    }
-
-    /// The display unit with this name, if the unit has one.
-    pub fn display_unit(&self, name: &str) -> Option<&DisplayUnit> {
-        self.display.iter().find(|d| d.name == name)
-    }
-}
 
 // Controller gains of seed 002 Fig. 3 (current per torque, and per torque rate).
 pub const AMPERE_PER_NEWTON_METRE: Unit = unit(

@@ -11,7 +11,6 @@ use std::ptr::{null, null_mut};
 use actuator_fmus::fmi2::abi::{self, ERROR, OK};
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind, Variability};
 use actuator_fmus::fmi_sys::fmi2::*;
-use actuator_fmus::model_description::guid;
 use actuator_fmus::models::{
     ElectricActuator, HydraulicActuator, SeaImpedanceController, SeaPlant,
 };
@@ -61,7 +60,7 @@ fn instantiate<M: FmuModel>(name: &str) -> fmi2Component {
     let c = instantiate_with::<M>(
         name,
         fmi2Type_fmi2CoSimulation,
-        &guid::<M>(),
+        &M::GUID.to_string(),
         Some("file:///tmp/"),
         Some(cb),
     );
@@ -71,7 +70,7 @@ fn instantiate<M: FmuModel>(name: &str) -> fmi2Component {
 
 fn instantiate_refuses_bad_arguments_with_a_message<M: FmuModel>() {
     let cb = callbacks();
-    let g = guid::<M>();
+    let g = M::GUID.to_string();
     assert!(instantiate_with::<M>(
         "nocb",
         fmi2Type_fmi2CoSimulation,
@@ -349,7 +348,7 @@ fn unsupported_functions_say_so<M: FmuModel>() {
     unsafe {
         let st = abi::unsupported::<M>(
             c,
-            "fmi2GetDirectionalDerivative",
+            abi::Function::GetDirectionalDerivative,
             "providesDirectionalDerivative=false",
         );
         assert_eq!(st, ERROR);
@@ -413,7 +412,7 @@ fn damaged_or_foreign_serialised_states_are_refused<M: FmuModel>() {
         assert!(last_message("serial").contains("checksum"));
         // Same bytes, another model's GUID: patch the GUID inside the envelope.
         let mut foreign = bytes.clone();
-        let g = guid::<M>();
+        let g = M::GUID.to_string();
         let at = foreign
             .windows(g.len())
             .position(|w| w.iter().map(|&b| b as u8).eq(g.bytes()))
@@ -494,6 +493,8 @@ static FAULTY_VARS: &[actuator_fmus::fmi2::Variable<Faulty>] =
 impl FmuModel for Faulty {
     const NAME: &'static str = "Faulty";
     const DESCRIPTION: &'static str = "panics in doStep";
+    const GUID: &'static str = "{faulty}";
+    const PROVENANCE: actuator_fmus::fmi2::Provenance = actuator_fmus::models::PROVENANCE;
     const DEFAULT_EXPERIMENT: actuator_fmus::fmi2::DefaultExperiment =
         actuator_fmus::fmi2::DefaultExperiment {
             start_time: 0.0,

@@ -1,10 +1,10 @@
-//! Non-finite and extreme inputs through the C ABI, for every FMU (issue 6,
-//! item 2; the sibling of tests/abi.rs): non-finite Real parameters and
-//! inputs, every declared min/max enforced on set with the parameter and
-//! value named, fmi2SetString with NULL / non-UTF-8 / valid strings and
-//! bogus value references, enormous step sizes and a wrong
-//! currentCommunicationPoint. After each refusal the instance is still
-//! usable: it continues exactly as an undisturbed instance does.
+//! Non-finite and extreme inputs through the C ABI, for every FMU, to show
+//! that bad values are refused cleanly (the sibling of tests/abi.rs):
+//! non-finite Real parameters and inputs, every declared min/max enforced on
+//! set with the parameter and value named, fmi2SetString with NULL /
+//! non-UTF-8 / valid strings and bogus value references, enormous step sizes
+//! and a wrong currentCommunicationPoint. After each refusal the instance is
+//! still usable: it continues exactly as an undisturbed instance does.
 
 mod c_master;
 
@@ -14,12 +14,11 @@ use std::ptr::{null, null_mut};
 use actuator_fmus::fmi2::abi::{self, ERROR, FATAL, OK};
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind};
 use actuator_fmus::fmi_sys::fmi2::*;
-use actuator_fmus::model_description::guid;
 use c_master::{last_message, leaked_callbacks};
 
 fn instantiate<M: FmuModel>(name: &str) -> fmi2Component {
     let n = CString::new(name).unwrap();
-    let g = CString::new(guid::<M>()).unwrap();
+    let g = CString::new(M::GUID.to_string()).unwrap();
     let r = CString::new("file:///tmp/").unwrap();
     let c = unsafe {
         abi::instantiate::<M>(

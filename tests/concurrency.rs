@@ -125,7 +125,7 @@ fn cycle<M: FmuModel>(n: usize) {
         componentEnvironment: null_mut(),
     };
     let name = CString::new("cycle").unwrap();
-    let guid = CString::new(actuator_fmus::model_description::guid::<M>()).unwrap();
+    let guid = CString::new(M::GUID).unwrap();
     let res = CString::new("file:///tmp/").unwrap();
     for _ in 0..n {
         unsafe {

@@ -1,6 +1,7 @@
-//! Long runs (issue 6, item 7): 10^6 communication steps of each closed
-//! loop, driven in-process through the FMI runtime with the outputs wired
-//! to the inputs by hand (Jacobi order, as `scripts/experiments/cosim.py`).
+//! Long runs, to show that the FMUs stay finite and stable over many steps
+//! at their limits: 10^6 communication steps of each closed loop, driven
+//! in-process through the FMI runtime with the outputs wired to the inputs by
+//! hand (Jacobi order, as `scripts/experiments/cosim.py`).
 //! The references keep the loops at their limits for long stretches: force
 //! and torque references far beyond what the plant can deliver (end stops,
 //! valve saturation, voltage saturation), square waves with long holds, and

@@ -24,7 +24,6 @@ use std::ptr::{null, null_mut};
 use actuator_fmus::fmi2::abi::{self, FATAL, OK};
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind};
 use actuator_fmus::fmi_sys::fmi2::*;
-use actuator_fmus::model_description::guid;
 use actuator_fmus::models::{
     ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
     ReferenceSignal, SeaImpedanceController, SeaPlant,
@@ -88,7 +87,7 @@ fn check(status: fmi2Status, what: &str) {
 
 unsafe fn instantiate<M: FmuModel>(cb: &fmi2CallbackFunctions, logging: bool) -> fmi2Component {
     let name = CString::new("fuzz").unwrap();
-    let g = CString::new(guid::<M>()).unwrap();
+    let g = CString::new(M::GUID.to_string()).unwrap();
     let res = CString::new("file:///tmp/").unwrap();
     unsafe {
         abi::instantiate::<M>(
@@ -182,7 +181,7 @@ pub fn deserialize_state(data: &[u8]) {
 fn deserialize_into<M: FmuModel>(mode: u8, bytes: &[u8]) {
     let cb = callbacks();
     let data = if mode % 2 == 1 {
-        envelope(&guid::<M>(), bytes)
+        envelope(&M::GUID.to_string(), bytes)
     } else {
         bytes.to_vec()
     };
@@ -528,7 +527,7 @@ fn call_sequence_on<M: FmuModel>(data: &[u8]) {
                 }
                 21 => check(abi::cancel_step::<M>(target), "cancel"),
                 22 => check(
-                    abi::unsupported::<M>(target, "fmi2GetDirectionalDerivative", "flag"),
+                    abi::unsupported::<M>(target, abi::Function::GetDirectionalDerivative, "flag"),
                     "unsupported",
                 ),
                 _ => {

@@ -7,7 +7,7 @@ One section per experiment E1-E8 of SPEC.md: what the paper's figure shows
 prints), our figures beside it, links to the CSV data, and the criterion
 verdict lines. Table I (seed 002) is an HTML table with the paper's numbers
 and ours side by side. Everything the page needs is in this script and
-report/: it does not read ../shared/.
+report/: it reads nothing outside the repository.
 
     python scripts/experiments/report.py [report_dir]
 """

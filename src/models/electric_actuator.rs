@@ -5,7 +5,7 @@ use std::sync::LazyLock;
 
 use serde::{Deserialize, Serialize};
 
-use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Variable};
+use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Provenance, Variable};
 use crate::physics::electric::{self, Inputs, Parameters, State};
 use crate::solver::{self, StepControl, Tolerances};
 use crate::units::*;
@@ -97,6 +97,8 @@ impl ElectricActuator {
 }
 
 impl FmuModel for ElectricActuator {
+    const GUID: &str = super::guids::ELECTRIC_ACTUATOR;
+    const PROVENANCE: Provenance = super::PROVENANCE;
     const NAME: &'static str = "ElectricActuator";
     const DESCRIPTION: &'static str =
         "DC motor driving an inertial load through an elastic harmonic drive (HyQ HAA joint, seed 000)";

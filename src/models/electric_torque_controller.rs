@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::control::discrete::FilteredDerivative;
 use crate::control::load_compensation::{electric_loop, electric_voltage};
 use crate::control::tuned_pid::TunedPid;
-use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Variable};
+use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Provenance, Variable};
 use crate::physics::electric::Parameters;
 use crate::units::*;
 use crate::{real_out, real_var};
@@ -70,11 +70,11 @@ static VARIABLES: LazyLock<Vec<Variable<C>>> = LazyLock::new(|| {
         .describe("Add the J_m a_l term of H(11), a_l from a filtered derivative of velocity_measured (seed 000: negligible)"),
         real_var!(C, "acceleration_filter_frequency", 311, HERTZ, acceleration_filter_frequency)
             .parameter(100.0)
-            .range(Some(0.0), None)
+            .non_negative()
             .describe("Corner of the low-pass filter on the derivative of velocity_measured"),
     ];
     v.extend(crate::electric_parameters!(C, p));
-    v.extend(crate::tuned_pid_variables!(
+    v.extend(tuned_pid_variables!(
         C,
         c,
         VOLT_PER_NEWTON_METRE,
@@ -105,6 +105,8 @@ impl ElectricTorqueController {
 }
 
 impl FmuModel for ElectricTorqueController {
+    const GUID: &str = super::guids::ELECTRIC_TORQUE_CONTROLLER;
+    const PROVENANCE: Provenance = super::PROVENANCE;
     const NAME: &'static str = "ElectricTorqueController";
     const DESCRIPTION: &'static str =
         "Torque PID with load motion compensation for a geared DC motor, auto-tuned (seed 000, H(11))";

@@ -5,7 +5,7 @@ use std::sync::LazyLock;
 
 use serde::{Deserialize, Serialize};
 
-use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Variable};
+use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Provenance, Variable};
 use crate::physics::hydraulic::{self, Inputs, Parameters, State};
 use crate::solver::{self, StepControl, Tolerances};
 use crate::units::*;
@@ -115,6 +115,8 @@ impl HydraulicActuator {
 }
 
 impl FmuModel for HydraulicActuator {
+    const GUID: &str = super::guids::HYDRAULIC_ACTUATOR;
+    const PROVENANCE: Provenance = super::PROVENANCE;
     const NAME: &'static str = "HydraulicActuator";
     const DESCRIPTION: &'static str =
         "Valve-controlled asymmetric hydraulic cylinder driving a mass (HyQ HFE joint, seed 000)";

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::load_compensation::{hydraulic_command, hydraulic_loop, CylinderState};
 use crate::control::tuned_pid::TunedPid;
-use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Variable};
+use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Provenance, Variable};
 use crate::physics::hydraulic::Parameters;
 use crate::units::*;
 use crate::{real_out, real_var};
@@ -77,7 +77,7 @@ static VARIABLES: LazyLock<Vec<Variable<C>>> = LazyLock::new(|| {
         .describe("Load motion compensation c A_e v / K_qe, H(10)"),
     ];
     v.extend(crate::hydraulic_parameters!(C, p));
-    v.extend(crate::tuned_pid_variables!(
+    v.extend(tuned_pid_variables!(
         C,
         c,
         PER_NEWTON,
@@ -99,6 +99,8 @@ impl HydraulicForceController {
 }
 
 impl FmuModel for HydraulicForceController {
+    const GUID: &str = super::guids::HYDRAULIC_FORCE_CONTROLLER;
+    const PROVENANCE: Provenance = super::PROVENANCE;
     const NAME: &'static str = "HydraulicForceController";
     const DESCRIPTION: &'static str =
         "Force PID with load motion compensation for a valve-controlled cylinder, auto-tuned (seed 000, H(10))";

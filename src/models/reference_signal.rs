@@ -4,7 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::fmi2::{DefaultExperiment, Documentation, Enumeration, FmuModel, ModelError, Variable};
+use crate::fmi2::{
+    DefaultExperiment, Documentation, Enumeration, FmuModel, ModelError, Provenance, Variable,
+};
 use crate::signals::{Shape, Signal};
 use crate::units::*;
 use crate::{real_out, real_var};
@@ -92,20 +94,20 @@ static VARIABLES: &[Variable<R>] = &[
         .describe("When the step, ramp, sine, chirp or impulse begins"),
     real_var!(R, "frequency", 104, HERTZ, p.frequency)
         .parameter(1.0)
-        .range(Some(0.0), None)
+        .non_negative()
         .describe("Sine frequency; chirp frequency at start_time"),
     real_var!(R, "frequency_end", 105, HERTZ, p.frequency_end)
         .parameter(10.0)
-        .range(Some(0.0), None)
+        .non_negative()
         .describe("Chirp frequency at start_time + duration"),
     real_var!(R, "duration", 106, SECOND, p.duration)
         .parameter(1.0)
-        .range(Some(0.0), None)
+        .non_negative()
         .describe("Ramp rise time; chirp sweep time; must be positive"),
     real_var!(R, "pulse_width", 107, SECOND, p.pulse_width)
         .parameter(1e-3)
         .display("ms")
-        .range(Some(0.0), None)
+        .non_negative()
         .describe("Impulse width; the area is exact when it is a whole number of communication steps"),
 ];
 
@@ -117,6 +119,8 @@ impl ReferenceSignal {
 }
 
 impl FmuModel for ReferenceSignal {
+    const GUID: &str = super::guids::REFERENCE_SIGNAL;
+    const PROVENANCE: Provenance = super::PROVENANCE;
     const NAME: &'static str = "ReferenceSignal";
     const DESCRIPTION: &'static str =
         "Reference signal for closed-loop experiments: step, ramp, sine, linear chirp or rectangular impulse";

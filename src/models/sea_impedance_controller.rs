@@ -6,7 +6,9 @@ use serde::{Deserialize, Serialize};
 use crate::analysis::sea_loop::{LoopDynamics, SeaLoop};
 use crate::control::sea_gains::{critically_damped_gains, Gains, SeaModel};
 use crate::control::sea_impedance::{Command, ImpedanceController, LoopTiming};
-use crate::fmi2::{DefaultExperiment, Documentation, Enumeration, FmuModel, ModelError, Variable};
+use crate::fmi2::{
+    DefaultExperiment, Documentation, Enumeration, FmuModel, ModelError, Provenance, Variable,
+};
 use crate::units::*;
 use crate::{real_out, real_var};
 
@@ -92,11 +94,11 @@ static VARIABLES: &[Variable<C>] = &[
     // Gain selection
     real_var!(C, "natural_frequency", 100, HERTZ, natural_frequency)
         .parameter(14.0)
-        .range(Some(0.0), None)
+        .non_negative()
         .describe("Natural frequency f_n of the critically damped closed loop, S(16)"),
     real_var!(C, "gain_scale", 101, ONE, gain_scale)
         .parameter(1.0)
-        .range(Some(0.0), None)
+        .non_negative()
         .describe("Gain scale GS of S(18): torque gains times GS, impedance gains divided by GS"),
     crate::fmi2::Variable::<C>::integer(
         "gain_mode",
@@ -115,7 +117,7 @@ static VARIABLES: &[Variable<C>] = &[
         manual.k_q
     )
     .parameter(83.0)
-    .range(Some(0.0), None)
+    .non_negative()
     .describe("Manual virtual stiffness K_q (gain_mode = manual)"),
     real_var!(
         C,
@@ -125,11 +127,11 @@ static VARIABLES: &[Variable<C>] = &[
         manual.b_q
     )
     .parameter(0.76)
-    .range(Some(0.0), None)
+    .non_negative()
     .describe("Manual virtual damping B_q (gain_mode = manual)"),
     real_var!(C, "torque_gain", 105, AMPERE_PER_NEWTON_METRE, manual.k_t)
         .parameter(1.80)
-        .range(Some(0.0), None)
+        .non_negative()
         .describe("Manual torque-loop proportional gain K_t (gain_mode = manual)"),
     real_var!(
         C,
@@ -139,7 +141,7 @@ static VARIABLES: &[Variable<C>] = &[
         manual.b_t
     )
     .parameter(0.067)
-    .range(Some(0.0), None)
+    .non_negative()
     .describe("Manual torque-loop derivative gain B_t (gain_mode = manual)"),
     // Filters and delays
     real_var!(
@@ -150,7 +152,7 @@ static VARIABLES: &[Variable<C>] = &[
         timing.velocity_filter_frequency
     )
     .parameter(50.0)
-    .range(Some(0.0), None)
+    .non_negative()
     .describe("Corner f_qd of the joint-velocity low-pass filter Q_qd"),
     real_var!(
         C,
@@ -160,7 +162,7 @@ static VARIABLES: &[Variable<C>] = &[
         timing.torque_derivative_filter_frequency
     )
     .parameter(100.0)
-    .range(Some(0.0), None)
+    .non_negative()
     .describe("Corner f_td of the torque-error-derivative low-pass filter Q_td"),
     real_var!(
         C,
@@ -171,7 +173,7 @@ static VARIABLES: &[Variable<C>] = &[
     )
     .parameter(0.5e-3)
     .display("ms")
-    .range(Some(0.0), Some(1.0))
+    .range(0.0, 1.0)
     .describe("Delay T_t of the spring-torque feedback"),
     real_var!(
         C,
@@ -182,7 +184,7 @@ static VARIABLES: &[Variable<C>] = &[
     )
     .parameter(0.5e-3)
     .display("ms")
-    .range(Some(0.0), Some(1.0))
+    .range(0.0, 1.0)
     .describe("Delay T_qs of the joint-angle feedback of the stiffness loop"),
     real_var!(
         C,
@@ -193,7 +195,7 @@ static VARIABLES: &[Variable<C>] = &[
     )
     .parameter(0.5e-3)
     .display("ms")
-    .range(Some(0.0), Some(1.0))
+    .range(0.0, 1.0)
     .describe("Delay T_qd of the joint-velocity feedback of the damping loop"),
     // The controller's SEA model (same names and defaults as SeaPlant)
     real_var!(
@@ -204,7 +206,7 @@ static VARIABLES: &[Variable<C>] = &[
         model.motor_inertia
     )
     .parameter(0.2223)
-    .range(Some(0.0), None)
+    .non_negative()
     .describe("Model: motor inertia I_m in joint coordinates"),
     real_var!(
         C,
@@ -214,7 +216,7 @@ static VARIABLES: &[Variable<C>] = &[
         model.motor_damping
     )
     .parameter(1.383)
-    .range(Some(0.0), None)
+    .non_negative()
     .describe("Model: motor damping b_m in joint coordinates"),
     real_var!(
         C,
@@ -224,7 +226,7 @@ static VARIABLES: &[Variable<C>] = &[
         model.spring_stiffness
     )
     .parameter(219.0)
-    .range(Some(0.0), None)
+    .non_negative()
     .describe("Model: spring stiffness k"),
     real_var!(
         C,
@@ -234,7 +236,7 @@ static VARIABLES: &[Variable<C>] = &[
         model.joint_inertia
     )
     .parameter(0.0140)
-    .range(Some(0.0), None)
+    .non_negative()
     .describe("Model: joint inertia I_j"),
     real_var!(
         C,
@@ -244,7 +246,7 @@ static VARIABLES: &[Variable<C>] = &[
         model.joint_damping
     )
     .parameter(0.0959)
-    .range(Some(0.0), None)
+    .non_negative()
     .describe("Model: joint damping b_j"),
     real_var!(
         C,
@@ -254,7 +256,7 @@ static VARIABLES: &[Variable<C>] = &[
         model.current_gain
     )
     .parameter(5.134)
-    .range(Some(0.0), None)
+    .non_negative()
     .describe("Model: current-to-torque gain beta = eta N k_tau"),
     // Gains used
     real_out!(
@@ -322,6 +324,8 @@ impl SeaImpedanceController {
 }
 
 impl FmuModel for SeaImpedanceController {
+    const GUID: &str = super::guids::SEA_IMPEDANCE_CONTROLLER;
+    const PROVENANCE: Provenance = super::PROVENANCE;
     const NAME: &'static str = "SeaImpedanceController";
     const DESCRIPTION: &'static str =
         "Cascaded impedance and torque controller of a series elastic actuator with critically damped gains (seed 002)";

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Variable};
+use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Provenance, Variable};
 use crate::physics::sea::{self, Inputs, Parameters, State, StepMap};
 use crate::units::*;
 use crate::{real_out, real_var};
@@ -55,27 +55,27 @@ static VARIABLES: &[Variable<S>] = &[
     // Parameters
     real_var!(S, "motor_inertia", 100, KILOGRAM_SQUARE_METRE, p.motor_inertia)
         .parameter(0.2223)
-        .range(Some(0.0), None)
+        .non_negative()
         .describe("Motor and drivetrain inertia I_m reflected to the joint (times N^2); must be positive"),
     real_var!(S, "motor_damping", 101, NEWTON_METRE_SECOND_PER_RADIAN, p.motor_damping)
         .parameter(1.383)
-        .range(Some(0.0), None)
+        .non_negative()
         .describe("Viscous motor and drivetrain friction b_m reflected to the joint (times N^2)"),
     real_var!(S, "spring_stiffness", 102, NEWTON_METRE_PER_RADIAN, p.spring_stiffness)
         .parameter(219.0)
-        .range(Some(0.0), None)
+        .non_negative()
         .describe("Series spring stiffness k in joint coordinates; must be positive"),
     real_var!(S, "joint_inertia", 103, KILOGRAM_SQUARE_METRE, p.joint_inertia)
         .parameter(0.0140)
-        .range(Some(0.0), None)
+        .non_negative()
         .describe("Joint (load-side) inertia I_j; must be positive"),
     real_var!(S, "joint_damping", 104, NEWTON_METRE_SECOND_PER_RADIAN, p.joint_damping)
         .parameter(0.0959)
-        .range(Some(0.0), None)
+        .non_negative()
         .describe("Viscous joint friction b_j"),
     real_var!(S, "current_gain", 105, NEWTON_METRE_PER_AMPERE, p.current_gain)
         .parameter(5.134)
-        .range(Some(0.0), None)
+        .non_negative()
         .describe("Current-to-joint-torque gain beta = eta N k_tau, seed 002 S(8); must be positive"),
     real_var!(S, "motor_angle_start", 106, RADIAN, p.motor_angle_start)
         .parameter(0.0)
@@ -88,6 +88,8 @@ static VARIABLES: &[Variable<S>] = &[
 ];
 
 impl FmuModel for SeaPlant {
+    const GUID: &str = super::guids::SEA_PLANT;
+    const PROVENANCE: Provenance = super::PROVENANCE;
     const NAME: &'static str = "SeaPlant";
     const DESCRIPTION: &'static str =
         "Series elastic actuator in joint coordinates: motor, spring and joint inertia (UT-SEA, seed 002)";

@@ -2,7 +2,7 @@
 //!
 //! Seed 000 (Boaventura et al., "On the role of load motion compensation in
 //! high-performance force control") eqs. H(6), H(17), and
-//! ../shared/SPEC.md "ElectricActuator". Symbols follow the paper:
+//! docs/model-reference.md, section ElectricActuator. Symbols follow the paper:
 //!
 //! * motor, H(17):        J_m w_m' + B_m w_m + T_l / N = K_i I
 //! * load, H(17):         J_l w_l' + B_l w_l - T_l = T_ext

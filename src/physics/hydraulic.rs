@@ -2,7 +2,7 @@
 //!
 //! Seed 000 (Boaventura et al., "On the role of load motion compensation in
 //! high-performance force control") eqs. H(3), H(12)-H(14), and
-//! ../shared/SPEC.md "HydraulicActuator". Symbols follow the paper:
+//! docs/model-reference.md, section HydraulicActuator. Symbols follow the paper:
 //!
 //! * spool, 2nd order:    x_s'' = w_v^2 (u - x_s) - 2 D_v w_v x_s',  |x_s| <= 1
 //! * orifices:            Q = K_v x_s sqrt(dp),  K_v = Q_n / sqrt(dp_n)

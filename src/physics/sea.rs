@@ -2,7 +2,7 @@
 //!
 //! Seed 002 (Zhao, Paine, Sentis, "Feedback parameter selection for
 //! impedance control of series elastic actuators") eqs. S(1)-(8), and
-//! ../shared/SPEC.md "SeaPlant". Symbols follow the paper; the motor
+//! docs/model-reference.md, section SeaPlant. Symbols follow the paper; the motor
 //! inertia and damping are reflected through the gear (times N^2):
 //!
 //! * spring, S(1):           tau_k = k (q_m - q_j)

@@ -1,4 +1,5 @@
-"""The reproduction report (issue 5, Build 4 and "Show" 4, 5).
+"""The reproduction report: checks that report/index.html is built, shows the
+paper's Table I beside ours correctly, and renders in a browser.
 
 The report is generated once per test session into a temporary folder by
 scripts/experiments/run_all.sh (the experiments E1-E8, then report.py, as

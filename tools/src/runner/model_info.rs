@@ -227,7 +227,7 @@ mod tests {
 
     #[test]
     fn reads_units_through_declared_types_and_enumeration_items() {
-        let xml = actuator_fmus::model_description::model_description_xml::<
+        let xml = fmi2_export::model_description::model_description_xml::<
             actuator_fmus::models::ReferenceSignal,
         >();
         let md = ModelInfo::parse(&xml).unwrap();

@@ -8,9 +8,9 @@ use anyhow::Result;
 
 use super::ssd_schema as x;
 use super::ssp::{ComponentSpec, ParameterValue, PortType, SystemSpec};
-use crate::fmi2::{Causality, Enumeration};
-use crate::model_description::format_real;
-use crate::units::Unit;
+use actuator_fmus::fmi2::{Causality, Enumeration};
+use actuator_fmus::units::Unit;
+use fmi2_export::format_real;
 
 impl SystemSpec {
     /// The SystemStructure.ssd text.

@@ -4,42 +4,36 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::fmu_state;
 use super::logger::{Level, Logger, CATEGORIES};
 use super::variables::{BaseType, Causality, Kind, Variability, Variable};
 use super::FmuModel;
+use crate::fmu_state;
+use crate::states::Function;
 
-/// States of FMI 2.0 Co-Simulation (section 4.2.4). `StepInProgress` and
-/// `StepCanceled` never occur: doStep always completes synchronously.
+/// The states of FMI 2.0 Co-Simulation (section 4.2.4) an instance can
+/// be in; [`crate::states`] says which calls each allows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Phase {
     Instantiated,
     InitializationMode,
     StepComplete,
-    StepFailed,
     Terminated,
     Error,
     Fatal,
 }
 
-use Phase::*;
+impl Phase {
+    pub const ALL: [Phase; 6] = [
+        Phase::Instantiated,
+        Phase::InitializationMode,
+        Phase::StepComplete,
+        Phase::Terminated,
+        Phase::Error,
+        Phase::Fatal,
+    ];
+}
 
-/// Phases in which an instance still holds meaningful values.
-pub const ANY_LIVE: &[Phase] = &[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-];
-const GET_PHASES: &[Phase] = &[
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-];
+use Phase::*;
 
 /// Status of a rejected or failed call.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -198,7 +192,7 @@ pub struct Instance<M: FmuModel> {
     magic: u64,
     pub logger: Logger,
     pub sim: Simulation<M>,
-    guid: String,
+    guid: &'static str,
     index: VrIndex,
     /// FMU states handed out by this instance and not yet freed.
     states: Vec<*mut Simulation<M>>,
@@ -216,7 +210,7 @@ impl<M: FmuModel> Instance<M> {
         guid: &str,
         resource_location: Option<&str>,
     ) -> Result<Box<Self>, String> {
-        let expected = crate::model_description::guid::<M>();
+        let expected = M::GUID;
         if guid != expected {
             return Err(format!(
                 "fmi2Instantiate: GUID {guid} does not match this FMU ({} has {expected})",
@@ -244,8 +238,7 @@ impl<M: FmuModel> Instance<M> {
 
     /// An instance for in-process use (tests, benchmarks, the runner).
     pub fn in_process(name: &str) -> Box<Self> {
-        let guid = crate::model_description::guid::<M>();
-        Self::new(Logger::silent(name), &guid, Some("file:///")).expect("own GUID")
+        Self::new(Logger::silent(name), M::GUID, Some("file:///")).expect("own GUID")
     }
 
     pub fn magic(&self) -> u64 {
@@ -258,7 +251,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn guid(&self) -> &str {
-        &self.guid
+        self.guid
     }
 
     pub fn phase(&self) -> Phase {
@@ -276,24 +269,12 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    fn require(&self, function: &str, allowed: &[Phase]) -> CallResult {
-        if allowed.contains(&self.sim.phase) {
-            Ok(())
-        } else {
-            Err(CallError::error(format!(
-                "{function} is not allowed in state {:?} (allowed in: {})",
-                self.sim.phase,
-                allowed
-                    .iter()
-                    .map(|p| format!("{p:?}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )))
-        }
+    /// Why the state table refuses `function` now, if it does.
+    pub fn refusal(&self, function: Function) -> Option<String> {
+        crate::states::refusal(function, self.sim.phase)
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> CallResult {
-        self.require("fmi2SetDebugLogging", ANY_LIVE)?;
         let mut enabled = Vec::new();
         for c in categories {
             match CATEGORIES.iter().find(|(name, _)| name == c) {
@@ -320,7 +301,6 @@ impl<M: FmuModel> Instance<M> {
         start_time: f64,
         stop_time: Option<f64>,
     ) -> CallResult {
-        self.require("fmi2SetupExperiment", &[Instantiated])?;
         if !start_time.is_finite() {
             return Err(CallError::error(format!(
                 "fmi2SetupExperiment: startTime {start_time} is not finite"
@@ -350,7 +330,6 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn enter_initialization_mode(&mut self) -> CallResult {
-        self.require("fmi2EnterInitializationMode", &[Instantiated])?;
         self.sim.phase = InitializationMode;
         Ok(())
     }
@@ -358,7 +337,6 @@ impl<M: FmuModel> Instance<M> {
     /// Validates every parameter; on failure the instance stays in
     /// initialisation mode so the master can correct the value and retry.
     pub fn exit_initialization_mode(&mut self) -> CallResult {
-        self.require("fmi2ExitInitializationMode", &[InitializationMode])?;
         self.initialize_model()
             .map_err(|e| CallError::error(format!("fmi2ExitInitializationMode: {e}")))?;
         self.sim.phase = StepComplete;
@@ -378,7 +356,6 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn terminate(&mut self) -> CallResult {
-        self.require("fmi2Terminate", &[StepComplete, StepFailed])?;
         self.sim.phase = Terminated;
         Ok(())
     }
@@ -386,7 +363,6 @@ impl<M: FmuModel> Instance<M> {
     /// Back to the instantiated state with every start value; FMU states
     /// taken earlier stay valid.
     pub fn reset(&mut self) -> CallResult {
-        self.require("fmi2Reset", ANY_LIVE)?;
         self.sim = Simulation::with_start_values();
         Ok(())
     }
@@ -429,7 +405,6 @@ impl<M: FmuModel> Instance<M> {
         mut out: impl FnMut(usize, Value),
     ) -> CallResult {
         let function = get_name(base);
-        self.require(function, GET_PHASES)?;
         if self.sim.phase == InitializationMode && !self.sim.initialized {
             // Initial outputs follow the current parameters; a parameter
             // error is reported by fmi2ExitInitializationMode, not here.
@@ -459,7 +434,6 @@ impl<M: FmuModel> Instance<M> {
         value: impl Fn(usize) -> Value,
     ) -> CallResult {
         let function = set_name(base);
-        self.require(function, &[Instantiated, InitializationMode, StepComplete])?;
         let mut touches_parameter = false;
         for (i, &vr) in vrs.iter().enumerate() {
             let var = self.variable(base, vr, function)?;
@@ -526,7 +500,6 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn do_step(&mut self, current: f64, step: f64) -> CallResult {
-        self.require("fmi2DoStep", &[StepComplete])?;
         if !(step.is_finite() && step > 0.0) {
             return Err(CallError::error(format!(
                 "fmi2DoStep: communicationStepSize {step} must be positive and finite"
@@ -574,7 +547,6 @@ impl<M: FmuModel> Instance<M> {
 
     /// fmi2GetFMUstate: a copy of everything the master can roll back to.
     pub fn get_state(&mut self, state: &mut *mut Simulation<M>) -> CallResult {
-        self.require("fmi2GetFMUstate", ANY_LIVE)?;
         if state.is_null() {
             let ptr = Box::into_raw(Box::new(self.sim.clone()));
             self.states.push(ptr);
@@ -587,14 +559,12 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn set_state(&mut self, state: *mut Simulation<M>) -> CallResult {
-        self.require("fmi2SetFMUstate", ANY_LIVE)?;
         let ptr = self.owned_state(state, "fmi2SetFMUstate")?;
         self.sim.clone_from(unsafe { &*ptr });
         Ok(())
     }
 
     pub fn free_state(&mut self, state: &mut *mut Simulation<M>) -> CallResult {
-        self.require("fmi2FreeFMUstate", ANY_LIVE)?;
         if state.is_null() {
             return Ok(());
         }
@@ -620,9 +590,8 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn serialize_state(&self, state: *mut Simulation<M>) -> CallResult<Vec<u8>> {
-        self.require("fmi2SerializeFMUstate", ANY_LIVE)?;
         let ptr = self.owned_state(state, "fmi2SerializeFMUstate")?;
-        fmu_state::encode(M::NAME, &self.guid, unsafe { &*ptr })
+        fmu_state::encode(M::NAME, self.guid, unsafe { &*ptr })
             .map_err(|e| CallError::error(format!("fmi2SerializeFMUstate: {e}")))
     }
 
@@ -631,9 +600,8 @@ impl<M: FmuModel> Instance<M> {
         bytes: &[u8],
         state: &mut *mut Simulation<M>,
     ) -> CallResult {
-        self.require("fmi2DeSerializeFMUstate", ANY_LIVE)?;
         const F: &str = "fmi2DeSerializeFMUstate";
-        let sim: Simulation<M> = fmu_state::decode(M::NAME, &self.guid, bytes)
+        let sim: Simulation<M> = fmu_state::decode(M::NAME, self.guid, bytes)
             .map_err(|e| CallError::error(format!("{F}: {e}")))?;
         // The checksum catches damage, not a forged or hand-edited state:
         // its time, parameters and inputs must pass the checks a set does.
@@ -668,21 +636,15 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn last_successful_time(&self) -> CallResult<f64> {
-        self.require("fmi2GetRealStatus", &[StepComplete, StepFailed, Terminated])?;
         Ok(self.sim.time)
     }
 
     pub fn terminated_status(&self) -> CallResult<bool> {
-        self.require(
-            "fmi2GetBooleanStatus",
-            &[StepComplete, StepFailed, Terminated],
-        )?;
         Ok(self.sim.phase == Terminated)
     }
 
     /// Status getters that only make sense after an asynchronous doStep.
     pub fn no_pending_status(&self, function: &str) -> CallResult {
-        self.require(function, &[StepComplete, StepFailed, Terminated])?;
         Err(CallError::discard(format!(
             "{function}: no such status: doStep never returns fmi2Pending (canRunAsynchronuously=false)"
         )))
@@ -694,12 +656,6 @@ impl<M: FmuModel> Instance<M> {
             "{function} is not supported by {} ({flag})",
             M::NAME
         )))
-    }
-
-    pub fn cancel_step(&self) -> CallResult {
-        Err(CallError::error(
-            "fmi2CancelStep is only allowed while a step is in progress, and doStep always completes synchronously",
-        ))
     }
 
     /// Mark the instance unusable after a panic inside a call.

@@ -17,6 +17,7 @@ use fmi_sys::fmi2::*;
 
 use super::instance::{CallResult, Instance, Severity, Simulation, Value};
 use super::logger::{Level, Logger};
+pub use super::states::Function;
 use super::{BaseType, FmuModel, Phase};
 
 pub const OK: fmi2Status = fmi2Status_fmi2OK;
@@ -45,7 +46,7 @@ unsafe fn instance<'a, M: FmuModel>(c: fmi2Component) -> Option<&'a mut Instance
 /// and turn a panic into fmi2Fatal instead of unwinding into C.
 pub unsafe fn call<M: FmuModel>(
     c: fmi2Component,
-    function: &str,
+    function: Function,
     body: impl FnOnce(&mut Instance<M>) -> CallResult,
 ) -> fmi2Status {
     let Some(inst) = (unsafe { instance::<M>(c) }) else {
@@ -62,6 +63,10 @@ pub unsafe fn call<M: FmuModel>(
         return FATAL;
     }
     inst.trace(|| format!("{function} called"));
+    if let Some(why) = inst.refusal(function) {
+        inst.log(Level::Error, &why);
+        return ERROR;
+    }
     match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
         Ok(Ok(())) => OK,
         Ok(Err(e)) => {
@@ -215,10 +220,10 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
     n: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetDebugLogging";
+    const F: Function = Function::SetDebugLogging;
     unsafe {
         call::<M>(c, F, |inst| {
-            let ptrs = slice(categories, n, "categories", F)?;
+            let ptrs = slice(categories, n, "categories", F.name())?;
             let mut names = Vec::with_capacity(n);
             for &p in ptrs {
                 match c_str(p) {
@@ -244,7 +249,7 @@ pub unsafe fn setup_experiment<M: FmuModel>(
     stop_time: fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2SetupExperiment", |inst| {
+        call::<M>(c, Function::SetupExperiment, |inst| {
             inst.setup_experiment(
                 (tolerance_defined != 0).then_some(tolerance),
                 start_time,
@@ -256,7 +261,7 @@ pub unsafe fn setup_experiment<M: FmuModel>(
 
 pub unsafe fn enter_initialization_mode<M: FmuModel>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2EnterInitializationMode", |i| {
+        call::<M>(c, Function::EnterInitializationMode, |i| {
             i.enter_initialization_mode()
         })
     }
@@ -264,18 +269,18 @@ pub unsafe fn enter_initialization_mode<M: FmuModel>(c: fmi2Component) -> fmi2St
 
 pub unsafe fn exit_initialization_mode<M: FmuModel>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2ExitInitializationMode", |i| {
+        call::<M>(c, Function::ExitInitializationMode, |i| {
             i.exit_initialization_mode()
         })
     }
 }
 
 pub unsafe fn terminate<M: FmuModel>(c: fmi2Component) -> fmi2Status {
-    unsafe { call::<M>(c, "fmi2Terminate", |i| i.terminate()) }
+    unsafe { call::<M>(c, Function::Terminate, |i| i.terminate()) }
 }
 
 pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
-    unsafe { call::<M>(c, "fmi2Reset", |i| i.reset()) }
+    unsafe { call::<M>(c, Function::Reset, |i| i.reset()) }
 }
 
 pub unsafe fn get_real<M: FmuModel>(
@@ -284,11 +289,11 @@ pub unsafe fn get_real<M: FmuModel>(
     n: usize,
     values: *mut f64,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetReal";
+    const F: Function = Function::GetReal;
     unsafe {
         call::<M>(c, F, |inst| {
-            let vrs = slice(vr, n, "vr", F)?;
-            let out = slice_mut(values, n, "value", F)?;
+            let vrs = slice(vr, n, "vr", F.name())?;
+            let out = slice_mut(values, n, "value", F.name())?;
             inst.get(BaseType::Real, vrs, |i, v| {
                 if let Value::Real(x) = v {
                     out[i] = x;
@@ -304,11 +309,11 @@ pub unsafe fn get_integer<M: FmuModel>(
     n: usize,
     values: *mut i32,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetInteger";
+    const F: Function = Function::GetInteger;
     unsafe {
         call::<M>(c, F, |inst| {
-            let vrs = slice(vr, n, "vr", F)?;
-            let out = slice_mut(values, n, "value", F)?;
+            let vrs = slice(vr, n, "vr", F.name())?;
+            let out = slice_mut(values, n, "value", F.name())?;
             inst.get(BaseType::Integer, vrs, |i, v| {
                 if let Value::Integer(x) = v {
                     out[i] = x;
@@ -324,11 +329,11 @@ pub unsafe fn get_boolean<M: FmuModel>(
     n: usize,
     values: *mut i32,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetBoolean";
+    const F: Function = Function::GetBoolean;
     unsafe {
         call::<M>(c, F, |inst| {
-            let vrs = slice(vr, n, "vr", F)?;
-            let out = slice_mut(values, n, "value", F)?;
+            let vrs = slice(vr, n, "vr", F.name())?;
+            let out = slice_mut(values, n, "value", F.name())?;
             inst.get(BaseType::Boolean, vrs, |i, v| {
                 if let Value::Boolean(x) = v {
                     out[i] = x as i32;
@@ -344,11 +349,11 @@ pub unsafe fn get_string<M: FmuModel>(
     n: usize,
     values: *mut fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetString";
+    const F: Function = Function::GetString;
     unsafe {
         call::<M>(c, F, |inst| {
-            let vrs = slice(vr, n, "vr", F)?;
-            let _ = slice_mut(values, n, "value", F)?;
+            let vrs = slice(vr, n, "vr", F.name())?;
+            let _ = slice_mut(values, n, "value", F.name())?;
             // No String variables: any reference is unknown.
             inst.get(BaseType::String, vrs, |_, _| {})
         })
@@ -361,11 +366,11 @@ pub unsafe fn set_real<M: FmuModel>(
     n: usize,
     values: *const f64,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetReal";
+    const F: Function = Function::SetReal;
     unsafe {
         call::<M>(c, F, |inst| {
-            let vrs = slice(vr, n, "vr", F)?;
-            let vals = slice(values, n, "value", F)?;
+            let vrs = slice(vr, n, "vr", F.name())?;
+            let vals = slice(values, n, "value", F.name())?;
             inst.set(BaseType::Real, vrs, |i| Value::Real(vals[i]))
         })
     }
@@ -377,11 +382,11 @@ pub unsafe fn set_integer<M: FmuModel>(
     n: usize,
     values: *const i32,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetInteger";
+    const F: Function = Function::SetInteger;
     unsafe {
         call::<M>(c, F, |inst| {
-            let vrs = slice(vr, n, "vr", F)?;
-            let vals = slice(values, n, "value", F)?;
+            let vrs = slice(vr, n, "vr", F.name())?;
+            let vals = slice(values, n, "value", F.name())?;
             inst.set(BaseType::Integer, vrs, |i| Value::Integer(vals[i]))
         })
     }
@@ -393,11 +398,11 @@ pub unsafe fn set_boolean<M: FmuModel>(
     n: usize,
     values: *const i32,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetBoolean";
+    const F: Function = Function::SetBoolean;
     unsafe {
         call::<M>(c, F, |inst| {
-            let vrs = slice(vr, n, "vr", F)?;
-            let vals = slice(values, n, "value", F)?;
+            let vrs = slice(vr, n, "vr", F.name())?;
+            let vals = slice(values, n, "value", F.name())?;
             inst.set(BaseType::Boolean, vrs, |i| Value::Boolean(vals[i] != 0))
         })
     }
@@ -409,11 +414,11 @@ pub unsafe fn set_string<M: FmuModel>(
     n: usize,
     values: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetString";
+    const F: Function = Function::SetString;
     unsafe {
         call::<M>(c, F, |inst| {
-            let vrs = slice(vr, n, "vr", F)?;
-            let vals = slice(values, n, "value", F)?;
+            let vrs = slice(vr, n, "vr", F.name())?;
+            let vals = slice(values, n, "value", F.name())?;
             for (i, &p) in vals.iter().enumerate() {
                 if !matches!(c_str(p), Some(Ok(_))) {
                     return Err(super::CallError::error(format!(
@@ -427,10 +432,12 @@ pub unsafe fn set_string<M: FmuModel>(
 }
 
 pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2GetFMUstate";
+    const F: Function = Function::GetFmuState;
     unsafe {
         call::<M>(c, F, |inst| {
-            let state = state.as_mut().ok_or_else(|| null_arg(F, "FMUstate"))?;
+            let state = state
+                .as_mut()
+                .ok_or_else(|| null_arg(F.name(), "FMUstate"))?;
             let mut ptr = *state as *mut Simulation<M>;
             inst.get_state(&mut ptr)?;
             *state = ptr as fmi2FMUstate;
@@ -441,7 +448,7 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUst
 
 pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2SetFMUstate", |inst| {
+        call::<M>(c, Function::SetFmuState, |inst| {
             inst.set_state(state as *mut Simulation<M>)
         })
     }
@@ -451,7 +458,7 @@ pub unsafe fn free_fmu_state<M: FmuModel>(
     c: fmi2Component,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    const F: &str = "fmi2FreeFMUstate";
+    const F: Function = Function::FreeFmuState;
     unsafe {
         call::<M>(c, F, |inst| {
             let Some(state) = state.as_mut() else {
@@ -470,10 +477,10 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializedFMUstateSize";
+    const F: Function = Function::SerializedFmuStateSize;
     unsafe {
         call::<M>(c, F, |inst| {
-            let size = size.as_mut().ok_or_else(|| null_arg(F, "size"))?;
+            let size = size.as_mut().ok_or_else(|| null_arg(F.name(), "size"))?;
             *size = inst.serialize_state(state as *mut Simulation<M>)?.len();
             Ok(())
         })
@@ -486,7 +493,7 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     bytes: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializeFMUstate";
+    const F: Function = Function::SerializeFmuState;
     unsafe {
         call::<M>(c, F, |inst| {
             let data = inst.serialize_state(state as *mut Simulation<M>)?;
@@ -496,7 +503,7 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
                     data.len()
                 )));
             }
-            let out = slice_mut(bytes as *mut u8, data.len(), "serializedState", F)?;
+            let out = slice_mut(bytes as *mut u8, data.len(), "serializedState", F.name())?;
             out.copy_from_slice(&data);
             Ok(())
         })
@@ -509,11 +516,13 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    const F: &str = "fmi2DeSerializeFMUstate";
+    const F: Function = Function::DeSerializeFmuState;
     unsafe {
         call::<M>(c, F, |inst| {
-            let data = slice(bytes as *const u8, size, "serializedState", F)?;
-            let state = state.as_mut().ok_or_else(|| null_arg(F, "FMUstate"))?;
+            let data = slice(bytes as *const u8, size, "serializedState", F.name())?;
+            let state = state
+                .as_mut()
+                .ok_or_else(|| null_arg(F.name(), "FMUstate"))?;
             let mut ptr = *state as *mut Simulation<M>;
             inst.deserialize_state(data, &mut ptr)?;
             *state = ptr as fmi2FMUstate;
@@ -522,16 +531,21 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     }
 }
 
-pub unsafe fn unsupported<M: FmuModel>(c: fmi2Component, function: &str, flag: &str) -> fmi2Status {
-    unsafe { call::<M>(c, function, |inst| inst.unsupported(function, flag)) }
+pub unsafe fn unsupported<M: FmuModel>(
+    c: fmi2Component,
+    function: Function,
+    flag: &str,
+) -> fmi2Status {
+    unsafe { call::<M>(c, function, |inst| inst.unsupported(function.name(), flag)) }
 }
 
 pub unsafe fn do_step<M: FmuModel>(c: fmi2Component, current: f64, step: f64) -> fmi2Status {
-    unsafe { call::<M>(c, "fmi2DoStep", |inst| inst.do_step(current, step)) }
+    unsafe { call::<M>(c, Function::DoStep, |inst| inst.do_step(current, step)) }
 }
 
+/// Never runs: the state table allows fmi2CancelStep in no reachable state.
 pub unsafe fn cancel_step<M: FmuModel>(c: fmi2Component) -> fmi2Status {
-    unsafe { call::<M>(c, "fmi2CancelStep", |inst| inst.cancel_step()) }
+    unsafe { call::<M>(c, Function::CancelStep, |_| Ok(())) }
 }
 
 pub unsafe fn get_status<M: FmuModel>(
@@ -540,7 +554,7 @@ pub unsafe fn get_status<M: FmuModel>(
     _value: *mut fmi2Status,
 ) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2GetStatus", |inst| {
+        call::<M>(c, Function::GetStatus, |inst| {
             inst.no_pending_status("fmi2GetStatus")
         })
     }
@@ -551,13 +565,13 @@ pub unsafe fn get_real_status<M: FmuModel>(
     kind: fmi2StatusKind,
     value: *mut f64,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetRealStatus";
+    const F: Function = Function::GetRealStatus;
     unsafe {
         call::<M>(c, F, |inst| {
             if kind != fmi2StatusKind_fmi2LastSuccessfulTime {
-                return inst.no_pending_status(F);
+                return inst.no_pending_status(F.name());
             }
-            let value = value.as_mut().ok_or_else(|| null_arg(F, "value"))?;
+            let value = value.as_mut().ok_or_else(|| null_arg(F.name(), "value"))?;
             *value = inst.last_successful_time()?;
             Ok(())
         })
@@ -570,7 +584,7 @@ pub unsafe fn get_integer_status<M: FmuModel>(
     _value: *mut i32,
 ) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2GetIntegerStatus", |inst| {
+        call::<M>(c, Function::GetIntegerStatus, |inst| {
             inst.no_pending_status("fmi2GetIntegerStatus")
         })
     }
@@ -581,13 +595,13 @@ pub unsafe fn get_boolean_status<M: FmuModel>(
     kind: fmi2StatusKind,
     value: *mut i32,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetBooleanStatus";
+    const F: Function = Function::GetBooleanStatus;
     unsafe {
         call::<M>(c, F, |inst| {
             if kind != fmi2StatusKind_fmi2Terminated {
-                return inst.no_pending_status(F);
+                return inst.no_pending_status(F.name());
             }
-            let value = value.as_mut().ok_or_else(|| null_arg(F, "value"))?;
+            let value = value.as_mut().ok_or_else(|| null_arg(F.name(), "value"))?;
             *value = inst.terminated_status()? as i32;
             Ok(())
         })
@@ -600,7 +614,7 @@ pub unsafe fn get_string_status<M: FmuModel>(
     _value: *mut fmi2String,
 ) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2GetStringStatus", |inst| {
+        call::<M>(c, Function::GetStringStatus, |inst| {
             inst.no_pending_status("fmi2GetStringStatus")
         })
     }
@@ -612,7 +626,7 @@ pub unsafe fn get_string_status<M: FmuModel>(
 macro_rules! export_fmu {
     ($model:ty) => {
         const _: () = {
-            use $crate::fmi2::abi;
+            use $crate::abi;
             use $crate::fmi_sys::fmi2::*;
             type M = $model;
 
@@ -860,7 +874,7 @@ macro_rules! export_fmu {
                 unsafe {
                     abi::unsupported::<M>(
                         c,
-                        "fmi2GetDirectionalDerivative",
+                        abi::Function::GetDirectionalDerivative,
                         "providesDirectionalDerivative=false",
                     )
                 }
@@ -878,7 +892,7 @@ macro_rules! export_fmu {
                 unsafe {
                     abi::unsupported::<M>(
                         c,
-                        "fmi2SetRealInputDerivatives",
+                        abi::Function::SetRealInputDerivatives,
                         "canInterpolateInputs=false",
                     )
                 }
@@ -896,7 +910,7 @@ macro_rules! export_fmu {
                 unsafe {
                     abi::unsupported::<M>(
                         c,
-                        "fmi2GetRealOutputDerivatives",
+                        abi::Function::GetRealOutputDerivatives,
                         "maxOutputDerivativeOrder=0",
                     )
                 }

@@ -61,6 +61,37 @@ impl Enumeration {
     }
 }
 
+/// The inclusive minimum that stands for "strictly positive".
+pub const POSITIVE_MIN: f64 = f64::MIN_POSITIVE;
+
+/// Real numbers as short, exact-enough text (`1.3e9`, `0.016`).
+pub fn format_real(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e7).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// A Real range as a reader wants it: `> 0`, `>= 0`, `[a, b]`, `(0, b]`.
+pub fn range_text(min: Option<f64>, max: Option<f64>) -> Option<String> {
+    let lo = |x: f64| {
+        if x == POSITIVE_MIN {
+            "(0".to_string()
+        } else {
+            format!("[{}", format_real(x))
+        }
+    };
+    match (min, max) {
+        (None, None) => None,
+        (Some(x), None) if x == POSITIVE_MIN => Some("> 0".into()),
+        (Some(x), None) => Some(format!(">= {}", format_real(x))),
+        (None, Some(y)) => Some(format!("<= {}", format_real(y))),
+        (Some(x), Some(y)) => Some(format!("{}, {}]", lo(x), format_real(y))),
+    }
+}
+
 /// One scalar variable of a model, declared once.
 pub struct Variable<M> {
     pub name: &'static str,
@@ -249,8 +280,35 @@ impl<M> Variable<M> {
         self
     }
 
-    /// Physical range; enforced on set and stated in the model description.
-    pub const fn range(mut self, lo: Option<f64>, hi: Option<f64>) -> Self {
+    /// Closed physical range `[lo, hi]`; enforced on every set and written
+    /// to min/max in the model description exactly as enforced.
+    pub const fn range(self, lo: f64, hi: f64) -> Self {
+        self.bounds(Some(lo), Some(hi))
+    }
+
+    /// Values `>= lo` only.
+    pub const fn at_least(self, lo: f64) -> Self {
+        self.bounds(Some(lo), None)
+    }
+
+    /// Values `>= 0` only.
+    pub const fn non_negative(self) -> Self {
+        self.at_least(0.0)
+    }
+
+    /// Values `> 0` only. FMI 2.0's min is inclusive, so this is min =
+    /// [`POSITIVE_MIN`], the smallest positive normal double: what the model
+    /// description says is exactly what the runtime enforces.
+    pub const fn positive(self) -> Self {
+        self.at_least(POSITIVE_MIN)
+    }
+
+    /// Values in `(0, hi]`.
+    pub const fn positive_at_most(self, hi: f64) -> Self {
+        self.bounds(Some(POSITIVE_MIN), Some(hi))
+    }
+
+    const fn bounds(mut self, lo: Option<f64>, hi: Option<f64>) -> Self {
         if let Kind::Real { min, max, .. } = &mut self.kind {
             *min = lo;
             *max = hi;
@@ -306,7 +364,7 @@ impl<M> Variable<M> {
     /// Start value formatted for display (docs, errors).
     pub fn start_text(&self) -> Option<String> {
         match self.kind {
-            Kind::Real { start, .. } => start.map(crate::model_description::format_real),
+            Kind::Real { start, .. } => start.map(format_real),
             Kind::Integer {
                 start, enumeration, ..
             } => start.map(|v| match enumeration.and_then(|e| e.item(v)) {
@@ -322,7 +380,7 @@ impl<M> Variable<M> {
 #[macro_export]
 macro_rules! real_var {
     ($m:ty, $name:literal, $vr:literal, $unit:expr, $($f:ident).+) => {
-        $crate::fmi2::Variable::<$m>::real(
+        $crate::Variable::<$m>::real(
             $name,
             $vr,
             &$unit,
@@ -336,6 +394,6 @@ macro_rules! real_var {
 #[macro_export]
 macro_rules! real_out {
     ($m:ty, $name:literal, $vr:literal, $unit:expr, $get:expr) => {
-        $crate::fmi2::Variable::<$m>::real($name, $vr, &$unit, $get, None)
+        $crate::Variable::<$m>::real($name, $vr, &$unit, $get, None)
     };
 }

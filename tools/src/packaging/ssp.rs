@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 
 pub use super::ssd_schema::MASTER_ANNOTATION;
-use crate::fmi2::{Causality, Enumeration, FmuModel, Kind};
-use crate::units::Unit;
+use actuator_fmus::fmi2::{Causality, Enumeration, FmuModel, Kind};
+use actuator_fmus::units::Unit;
 
 /// A parameter value in a system description (SSV types).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -304,7 +304,7 @@ pub fn write_ssp(spec: &SystemSpec, fmu_dir: &Path, out_dir: &Path) -> Result<Pa
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::models::{ReferenceSignal, SeaImpedanceController, SeaPlant};
+    use actuator_fmus::models::{ReferenceSignal, SeaImpedanceController, SeaPlant};
     use ParameterValue::*;
 
     fn base() -> SystemSpec {

@@ -42,6 +42,16 @@ pub struct DefaultExperiment {
     pub step_size: f64,
 }
 
+/// Who made the model: the model description's author, version, license
+/// and generationTool attributes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Provenance {
+    pub author: &'static str,
+    pub version: &'static str,
+    pub license: &'static str,
+    pub generation_tool: &'static str,
+}
+
 /// Text of the generated documentation/index.html; the variable table is
 /// added from the declaration.
 pub struct Documentation {
@@ -60,6 +70,11 @@ pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'sta
     const NAME: &'static str;
     const DESCRIPTION: &'static str;
     const DEFAULT_EXPERIMENT: DefaultExperiment;
+    /// The GUID of the model description, `{...}`: written by the tool that
+    /// generates modelDescription.xml (`model_description::guid`, feature
+    /// `xml`), so an FMU binary holds a constant and no XML code.
+    const GUID: &'static str;
+    const PROVENANCE: Provenance;
 
     fn variables() -> &'static [Variable<Self>];
     fn documentation() -> Documentation;

@@ -8,7 +8,8 @@
 use serde::{de::DeserializeOwned, Serialize};
 
 const MAGIC: &[u8; 8] = b"AFMUSTAT";
-const FORMAT_VERSION: u16 = 1;
+// 2: Phase lost StepFailed, which no instance ever reached.
+const FORMAT_VERSION: u16 = 2;
 /// Far above any model's state; guards against absurd length fields.
 const MAX_PAYLOAD: usize = 16 << 20;
 

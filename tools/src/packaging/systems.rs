@@ -6,7 +6,7 @@
 //! declarations and writes `dist/<Name>.ssp`.
 
 use super::ssp::{ParameterValue::*, SystemSpec};
-use crate::models::{
+use actuator_fmus::models::{
     ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
     ReferenceSignal, SeaImpedanceController, SeaPlant,
 };

@@ -71,7 +71,7 @@ fn record(sys: &mut System, probes: &[Probe], time: f64, out: &mut dyn Write) ->
     // Times are start + k h; 12 digits drop the rounding noise of k h
     // (0.049800000000000004) from the column people read.
     let shown: f64 = format!("{time:.12e}").parse().unwrap_or(time);
-    let mut line = actuator_fmus::model_description::format_real(shown);
+    let mut line = fmi2_export::format_real(shown);
     for p in probes {
         line.push(',');
         line.push_str(&sys.slaves[p.slave].get(&p.var, time)?.csv());

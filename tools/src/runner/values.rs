@@ -18,7 +18,7 @@ impl Value {
     /// CSV text: the shortest decimal that reads back as the same number.
     pub fn csv(&self) -> String {
         match self {
-            Value::Real(v) => actuator_fmus::model_description::format_real(*v),
+            Value::Real(v) => fmi2_export::format_real(*v),
             Value::Integer(v) => v.to_string(),
             Value::Boolean(v) => (*v as i32).to_string(),
         }

@@ -3,11 +3,11 @@
 //! Initial unknowns' dependencies are found by perturbing each known
 //! (parameter or input) and re-running the model's initialisation, so they
 //! cannot drift from the equations. Values chosen by a search
-//! ([`crate::fmi2::Variable::searched`]) depend on every parameter.
+//! ([`crate::Variable::searched`]) depend on every parameter.
 
 use super::schema::{ModelStructure, Unknown, Unknowns};
-use crate::fmi2::instance::Simulation;
-use crate::fmi2::{Causality, FmuModel, Kind, Variable};
+use crate::instance::Simulation;
+use crate::{Causality, FmuModel, Kind, Variable};
 
 fn initial_values<M: FmuModel>(model: &M, unknowns: &[usize]) -> Option<Vec<f64>> {
     let mut m = model.clone();

@@ -183,7 +183,7 @@ fn placement_text(p: Placement) -> &'static str {
     }
 }
 
-fn complex_text(z: &nalgebra::Complex<f64>) -> String {
+fn complex_text(z: &actuator_fmus::analysis::Complex<f64>) -> String {
     if z.im.abs() < 1e-9 * z.norm().max(1.0) {
         format!("{:.4}", z.re)
     } else {

@@ -4,13 +4,13 @@
 use std::str::FromStr;
 
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind};
-use actuator_fmus::model_description::{guid, model_description_xml};
 use actuator_fmus::models::{
     ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
     ReferenceSignal, SeaImpedanceController, SeaPlant,
 };
-use actuator_fmus::packaging::all_fmus;
+use actuator_fmus_tools::packaging::all_fmus;
 use fmi::fmi2::schema::Fmi2ModelDescription;
+use fmi2_export::model_description::{guid, model_description_xml};
 
 #[test]
 fn committed_model_descriptions_are_current() {
@@ -131,7 +131,7 @@ fn initial_pressure_a_depends_on_what_alpha_and_pb_depend_on() {
     // pressure_a_start = alpha * pressure_b_start: diameters and p_b0 only.
     let vars = HydraulicActuator::variables();
     let idx = |n: &str| vars.iter().position(|v| v.name == n).unwrap();
-    let deps = actuator_fmus::model_description::initial_dependencies::<HydraulicActuator>();
+    let deps = fmi2_export::model_description::initial_dependencies::<HydraulicActuator>();
     let (_, d) = deps
         .iter()
         .find(|(i, _)| *i == idx("pressure_a_start"))
@@ -193,7 +193,7 @@ fn tuned_gains_list_every_parameter_because_the_search_jumps() {
     let parameters: Vec<usize> = (0..vars.len())
         .filter(|&k| vars[k].causality == Causality::Parameter)
         .collect();
-    let deps = actuator_fmus::model_description::initial_dependencies::<HydraulicForceController>();
+    let deps = fmi2_export::model_description::initial_dependencies::<HydraulicForceController>();
     let searched: Vec<_> = deps.iter().filter(|(i, _)| vars[*i].searched).collect();
     assert_eq!(searched.len(), 9, "the nine tuned values");
     for (i, d) in searched {

@@ -6,24 +6,14 @@ mod schema;
 mod structure;
 
 use std::collections::BTreeSet;
-use std::sync::Mutex;
 
-use crate::fmi2::logger::CATEGORIES;
-use crate::fmi2::{Causality, FmuModel, Kind, Variability, Variable};
+use crate::logger::CATEGORIES;
 use crate::units::Unit;
+use crate::variables::format_real;
+use crate::{Causality, FmuModel, Kind, Variability, Variable};
 use schema::*;
 
 pub use structure::initial_dependencies;
-
-/// Real numbers as short, exact-enough text (`1.3e9`, `0.016`).
-pub fn format_real(v: f64) -> String {
-    let a = v.abs();
-    if a != 0.0 && !(1e-3..1e7).contains(&a) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
 
 fn causality(c: Causality) -> &'static str {
     match c {
@@ -217,10 +207,10 @@ fn description_without_guid<M: FmuModel>() -> FmiModelDescription {
         model_name: M::NAME.into(),
         guid: String::new(),
         description: M::DESCRIPTION.into(),
-        author: "actuator-fmus contributors".into(),
-        version: env!("CARGO_PKG_VERSION").into(),
-        license: "MIT OR Apache-2.0".into(),
-        generation_tool: format!("actuator-fmus {}", env!("CARGO_PKG_VERSION")),
+        author: M::PROVENANCE.author.into(),
+        version: M::PROVENANCE.version.into(),
+        license: M::PROVENANCE.license.into(),
+        generation_tool: M::PROVENANCE.generation_tool.into(),
         variable_naming_convention: "flat",
         number_of_event_indicators: 0,
         co_simulation: CoSimulation {
@@ -260,23 +250,23 @@ fn description_without_guid<M: FmuModel>() -> FmiModelDescription {
     }
 }
 
-/// The model's GUID: a name-based UUID of its declaration. Computed once
-/// per model and process (it serialises the whole declaration, ~0.1 ms,
-/// which every fmi2Instantiate would otherwise pay).
+/// The GUID the declaration implies: a name-based UUID of everything in
+/// the model description but the GUID and the model structure, so it
+/// changes exactly when a master's view of the variables changes. The
+/// model carries it as the constant [`FmuModel::GUID`], written by the tool
+/// that generates the model description; [`guid_is_current`] checks it.
 pub fn guid<M: FmuModel>() -> String {
-    static GUIDS: Mutex<Vec<(&str, &str)>> = Mutex::new(Vec::new());
-    let mut known = GUIDS.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some((_, g)) = known.iter().find(|(name, _)| *name == M::NAME) {
-        return g.to_string();
-    }
     let xml = schema::to_xml(&description_without_guid::<M>());
-    let g = format!(
+    format!(
         "{{{}}}",
         uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, xml.as_bytes())
-    );
-    // One small string per model type for the life of the process.
-    known.push((M::NAME, Box::leak(g.clone().into_boxed_str())));
-    g
+    )
+}
+
+/// Whether the model's [`FmuModel::GUID`] constant is the one its
+/// declaration implies.
+pub fn guid_is_current<M: FmuModel>() -> bool {
+    M::GUID == guid::<M>()
 }
 
 /// The complete modelDescription.xml text.

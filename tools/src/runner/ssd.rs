@@ -4,7 +4,7 @@
 //! external parameter files, system-level connectors) is refused by name
 //! rather than ignored.
 
-use actuator_fmus::packaging::ssp::MASTER_ANNOTATION;
+use crate::packaging::ssp::MASTER_ANNOTATION;
 use anyhow::{bail, Context, Result};
 use serde::Deserialize;
 
@@ -344,7 +344,7 @@ mod tests {
 
     #[test]
     fn reads_what_packaging_writes() {
-        let xml = actuator_fmus::packaging::systems::sea_impedance_loop()
+        let xml = crate::packaging::systems::sea_impedance_loop()
             .ssd_xml()
             .unwrap();
         let s = parse(&xml).unwrap();

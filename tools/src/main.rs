@@ -6,15 +6,14 @@ mod cli_sea;
 mod cli_sea_freq;
 mod cli_sea_impedance;
 mod cli_seed000;
-mod runner;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 
-use actuator_fmus::packaging;
+use actuator_fmus_tools::{packaging, runner};
 
 #[derive(Parser)]
 #[command(
@@ -30,9 +29,13 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Write <Name>.xml for every FMU (or check the committed files are current).
+    /// Also writes the models' GUID constants (src/models/guids.rs), which the FMU binaries carry.
     ModelDescription {
         #[arg(long, default_value = "modelDescription")]
         out: PathBuf,
+        /// The models crate's generated GUID constants.
+        #[arg(long, default_value = "src/models/guids.rs")]
+        guids: PathBuf,
         /// Fail if a file differs from what the declaration generates.
         #[arg(long)]
         check: bool,
@@ -79,7 +82,7 @@ fn main() -> ExitCode {
 
 fn run(command: Command) -> Result<()> {
     match command {
-        Command::ModelDescription { out, check } => model_descriptions(&out, check),
+        Command::ModelDescription { out, guids, check } => model_descriptions(&out, &guids, check),
         Command::Package { lib_dir, out } => {
             for fmu in packaging::all_fmus() {
                 let path = packaging::write_fmu(&fmu, &lib_dir, &out)?;
@@ -103,26 +106,46 @@ fn run(command: Command) -> Result<()> {
     }
 }
 
-fn model_descriptions(out: &PathBuf, check: bool) -> Result<()> {
+fn model_descriptions(out: &Path, guids: &Path, check: bool) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let fmus = packaging::all_fmus();
+    let mut files: Vec<(PathBuf, String)> = fmus
+        .iter()
+        .map(|fmu| {
+            (
+                out.join(format!("{}.xml", fmu.name)),
+                (fmu.model_description)(),
+            )
+        })
+        .collect();
+    files.push((guids.to_path_buf(), packaging::guids_source(&fmus)));
     let mut stale = Vec::new();
-    for fmu in packaging::all_fmus() {
-        let path = out.join(format!("{}.xml", fmu.name));
-        let xml = (fmu.model_description)();
+    for (path, text) in files {
         if check {
-            if std::fs::read_to_string(&path).ok().as_deref() != Some(xml.as_str()) {
+            if std::fs::read_to_string(&path).ok().as_deref() != Some(text.as_str()) {
                 stale.push(path.display().to_string());
             }
         } else {
-            std::fs::write(&path, xml)
+            std::fs::write(&path, text)
                 .with_context(|| format!("cannot write {}", path.display()))?;
             println!("wrote {}", path.display());
         }
     }
     if !stale.is_empty() {
         bail!(
-            "stale model descriptions: {} (regenerate: cargo run -- model-description)",
+            "stale model descriptions: {} (regenerate: cargo run --release -- model-description, then rebuild)",
             stale.join(", ")
+        );
+    }
+    let old: Vec<&str> = fmus
+        .iter()
+        .filter(|f| f.guid_constant != (f.guid)())
+        .map(|f| f.name)
+        .collect();
+    if check && !old.is_empty() {
+        bail!(
+            "{} carry an old GUID constant: rebuild (cargo build --release --workspace)",
+            old.join(", ")
         );
     }
     Ok(())
