@@ -12,10 +12,7 @@ use actuator_fmus::fmi2::abi;
 use actuator_fmus::fmi2::instance::Value;
 use actuator_fmus::fmi2::{BaseType, Causality, FmuModel, Instance, Kind};
 use actuator_fmus::fmi_sys::fmi2::*;
-use actuator_fmus::models::{
-    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
-    ReferenceSignal, SeaImpedanceController, SeaPlant,
-};
+use actuator_fmus::models::{for_each_fmu, FmuVisitor, HydraulicActuator, HydraulicForceController};
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
 
 fn real_vrs<M: FmuModel>(causality: Causality) -> Vec<u32> {
@@ -192,22 +189,32 @@ fn e2_steps((mut ctrl, mut plant): Pair) -> f64 {
     y[0]
 }
 
-fn all(c: &mut Criterion) {
-    bench_do_step::<HydraulicActuator>(c, 0.1);
-    bench_do_step::<ElectricActuator>(c, 5.0);
-    bench_do_step::<SeaPlant>(c, 0.5);
-    bench_do_step::<SeaImpedanceController>(c, 0.1);
-    bench_do_step::<ReferenceSignal>(c, 0.0);
-    bench_do_step::<HydraulicForceController>(c, 100.0);
-    bench_do_step::<ElectricTorqueController>(c, 1.0);
+/// The square wave's amplitude on each FMU's first input: a typical
+/// operating signal. An FMU added to the registry and not named here is
+/// still benchmarked, with its first input driven by +-1.
+fn amplitude(name: &str) -> f64 {
+    match name {
+        "HydraulicActuator" => 0.1,           // valve command
+        "ElectricActuator" => 5.0,            // V
+        "SeaPlant" => 0.5,                    // A
+        "SeaImpedanceController" => 0.1,      // rad
+        "HydraulicForceController" => 100.0, // N
+        "ElectricTorqueController" => 1.0,    // N.m
+        _ => 1.0,
+    }
+}
 
-    bench_round_trip::<HydraulicActuator>(c, 0.1);
-    bench_round_trip::<ElectricActuator>(c, 5.0);
-    bench_round_trip::<SeaPlant>(c, 0.5);
-    bench_round_trip::<SeaImpedanceController>(c, 0.1);
-    bench_round_trip::<ReferenceSignal>(c, 0.0);
-    bench_round_trip::<HydraulicForceController>(c, 100.0);
-    bench_round_trip::<ElectricTorqueController>(c, 1.0);
+struct Benches<'a>(&'a mut Criterion);
+
+impl FmuVisitor for Benches<'_> {
+    fn visit<M: FmuModel>(&mut self) {
+        bench_do_step::<M>(self.0, amplitude(M::NAME));
+        bench_round_trip::<M>(self.0, amplitude(M::NAME));
+    }
+}
+
+fn all(c: &mut Criterion) {
+    for_each_fmu(&mut Benches(c));
 
     let f = e2_loop();
     assert!(

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ElectricActuator" guid="{81781259-d416-58bc-95d2-dc9657980ae2}" description="DC motor driving an inertial load through an elastic harmonic drive (HyQ HAA joint, seed 000)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ElectricActuator" guid="{066be560-de5d-5ca0-9741-91597decd5e3}" description="DC motor driving an inertial load through an elastic harmonic drive (HyQ HAA joint, seed 000)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ElectricActuator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -114,31 +114,31 @@
       <Real declaredType="Current" unit="A"/>
     </ScalarVariable>
     <ScalarVariable name="gear_ratio" valueReference="100" description="Harmonic-drive reduction ratio N, motor turns per load turn (seed 000: 100)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Dimensionless" unit="1" start="100" min="0"/>
+      <Real declaredType="Dimensionless" unit="1" start="100" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="transmission_stiffness" valueReference="101" description="Torsional stiffness K_te of the transmission, load side (seed 000: 2.7e4 N.m/rad)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="RotationalSpringConstant" unit="N.m/rad" start="27000" min="0"/>
+      <Real declaredType="RotationalSpringConstant" unit="N.m/rad" start="27000" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="motor_inertia" valueReference="102" description="Rotor inertia J_m, motor side" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="MomentOfInertia" unit="kg.m2" start="4e-5" min="0"/>
+      <Real declaredType="MomentOfInertia" unit="kg.m2" start="4e-5" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="motor_damping" valueReference="103" description="Viscous friction B_m of rotor and gear box, motor side" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="RotationalDampingConstant" unit="N.m.s/rad" start="1e-4" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="torque_constant" valueReference="104" description="Motor torque constant K_i" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="TorqueConstant" unit="N.m/A" start="0.1" min="0"/>
+      <Real declaredType="TorqueConstant" unit="N.m/A" start="0.1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="back_emf_constant" valueReference="105" description="Motor back-emf constant K_w" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="ElectricalTorqueConstant" unit="V.s/rad" start="0.1" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="resistance" valueReference="106" description="Winding resistance R" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Resistance" unit="Ohm" start="1" min="0"/>
+      <Real declaredType="Resistance" unit="Ohm" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="voltage_limit" valueReference="107" description="Supply voltage: the voltage input is clamped to plus or minus this value" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Voltage" unit="V" start="48" min="0"/>
+      <Real declaredType="Voltage" unit="V" start="48" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="load_inertia" valueReference="108" description="Load inertia J_l, load side (seed 000 Fig. 6: 1 kg.m2)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="MomentOfInertia" unit="kg.m2" start="1" min="0"/>
+      <Real declaredType="MomentOfInertia" unit="kg.m2" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="load_damping" valueReference="109" description="Viscous load damping B_l, load side (seed 000 Fig. 6: 1 N.m.s/rad)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="RotationalDampingConstant" unit="N.m.s/rad" start="1" min="0"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ElectricTorqueController" guid="{e9246491-3095-5eda-9942-4cd3ceb3f244}" description="Torque PID with load motion compensation for a geared DC motor, auto-tuned (seed 000, H(11))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ElectricTorqueController" guid="{e9da0de3-0e90-5c5e-b656-aa1e94c683fd}" description="Torque PID with load motion compensation for a geared DC motor, auto-tuned (seed 000, H(11))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ElectricTorqueController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -133,34 +133,34 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="acceleration_filter_frequency" valueReference="311" description="Corner of the low-pass filter on the derivative of velocity_measured" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Frequency" unit="Hz" start="100" min="0"/>
+      <Real declaredType="Frequency" unit="Hz" start="100" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="gear_ratio" valueReference="100" description="Harmonic-drive reduction ratio N, motor turns per load turn (seed 000: 100)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Dimensionless" unit="1" start="100" min="0"/>
+      <Real declaredType="Dimensionless" unit="1" start="100" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="transmission_stiffness" valueReference="101" description="Torsional stiffness K_te of the transmission, load side (seed 000: 2.7e4 N.m/rad)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="RotationalSpringConstant" unit="N.m/rad" start="27000" min="0"/>
+      <Real declaredType="RotationalSpringConstant" unit="N.m/rad" start="27000" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="motor_inertia" valueReference="102" description="Rotor inertia J_m, motor side" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="MomentOfInertia" unit="kg.m2" start="4e-5" min="0"/>
+      <Real declaredType="MomentOfInertia" unit="kg.m2" start="4e-5" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="motor_damping" valueReference="103" description="Viscous friction B_m of rotor and gear box, motor side" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="RotationalDampingConstant" unit="N.m.s/rad" start="1e-4" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="torque_constant" valueReference="104" description="Motor torque constant K_i" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="TorqueConstant" unit="N.m/A" start="0.1" min="0"/>
+      <Real declaredType="TorqueConstant" unit="N.m/A" start="0.1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="back_emf_constant" valueReference="105" description="Motor back-emf constant K_w" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="ElectricalTorqueConstant" unit="V.s/rad" start="0.1" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="resistance" valueReference="106" description="Winding resistance R" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Resistance" unit="Ohm" start="1" min="0"/>
+      <Real declaredType="Resistance" unit="Ohm" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="voltage_limit" valueReference="107" description="Supply voltage: the voltage input is clamped to plus or minus this value" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Voltage" unit="V" start="48" min="0"/>
+      <Real declaredType="Voltage" unit="V" start="48" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="load_inertia" valueReference="108" description="Load inertia J_l, load side (seed 000 Fig. 6: 1 kg.m2)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="MomentOfInertia" unit="kg.m2" start="1" min="0"/>
+      <Real declaredType="MomentOfInertia" unit="kg.m2" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="load_damping" valueReference="109" description="Viscous load damping B_l, load side (seed 000 Fig. 6: 1 N.m.s/rad)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="RotationalDampingConstant" unit="N.m.s/rad" start="1" min="0"/>
@@ -184,7 +184,7 @@
       <Real declaredType="Time" unit="s" start="0" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="sample_period" valueReference="306" description="Controller period the gains are tuned for; use the master's communication step" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" displayUnit="ms" start="1e-4" min="0" max="0.1"/>
+      <Real declaredType="Time" unit="s" displayUnit="ms" start="1e-4" min="2.2250738585072014e-308" max="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="proportional_gain_used" valueReference="400" description="K_p in use" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="TorqueToVoltageGain" unit="V/(N.m)"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicForceController" guid="{c9673c01-5214-5c08-8e9d-5d9aadca3f23}" description="Force PID with load motion compensation for a valve-controlled cylinder, auto-tuned (seed 000, H(10))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicForceController" guid="{50844237-12ff-5c6f-955e-9a7709e27353}" description="Force PID with load motion compensation for a valve-controlled cylinder, auto-tuned (seed 000, H(10))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicForceController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -148,22 +148,22 @@
       <Real declaredType="Dimensionless" unit="1"/>
     </ScalarVariable>
     <ScalarVariable name="piston_diameter" valueReference="100" description="Piston diameter d_p; A_a = pi d_p^2 / 4" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Position" unit="m" displayUnit="mm" start="0.016" min="0"/>
+      <Real declaredType="Position" unit="m" displayUnit="mm" start="0.016" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="rod_diameter" valueReference="101" description="Rod diameter d_r &lt; d_p; A_b = pi (d_p^2 - d_r^2) / 4" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Position" unit="m" displayUnit="mm" start="0.01" min="0"/>
+      <Real declaredType="Position" unit="m" displayUnit="mm" start="0.01" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="stroke" valueReference="102" description="Cylinder stroke L; end stops at x = 0 and x = L" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Position" unit="m" displayUnit="mm" start="0.08" min="0"/>
+      <Real declaredType="Position" unit="m" displayUnit="mm" start="0.08" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="dead_volume_a" valueReference="103" description="Oil volume of chamber A at x = 0 (pipes and manifold)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Volume" unit="m3" displayUnit="cm3" start="1e-6" min="0"/>
+      <Real declaredType="Volume" unit="m3" displayUnit="cm3" start="1e-6" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="dead_volume_b" valueReference="104" description="Oil volume of chamber B at x = L (pipes and manifold)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Volume" unit="m3" displayUnit="cm3" start="1e-6" min="0"/>
+      <Real declaredType="Volume" unit="m3" displayUnit="cm3" start="1e-6" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="bulk_modulus" valueReference="105" description="Effective bulk modulus beta of the oil" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="1.3e9" min="0"/>
+      <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="1.3e9" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="supply_pressure" valueReference="106" description="Supply pressure p_s, gauge" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="1.6e7"/>
@@ -172,19 +172,19 @@
       <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="0" min="-100000"/>
     </ScalarVariable>
     <ScalarVariable name="nominal_flow" valueReference="108" description="Rated flow Q_n of one metering edge at nominal_pressure_drop (Moog E024: 2.5 l/min)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="VolumeFlowRate" unit="m3/s" displayUnit="l/min" start="4.1667e-5" min="0"/>
+      <Real declaredType="VolumeFlowRate" unit="m3/s" displayUnit="l/min" start="4.1667e-5" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="nominal_pressure_drop" valueReference="109" description="Pressure drop per metering edge at which nominal_flow is rated" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="3500000" min="0"/>
+      <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="3500000" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="valve_natural_frequency" valueReference="110" description="Spool natural frequency w_v (seed 000: 1600 rad/s)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="AngularVelocity" unit="rad/s" start="1600" min="0"/>
+      <Real declaredType="AngularVelocity" unit="rad/s" start="1600" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="valve_damping" valueReference="111" description="Spool damping ratio D_v (seed 000: 0.5)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Dimensionless" unit="1" start="0.5" min="0"/>
+      <Real declaredType="Dimensionless" unit="1" start="0.5" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="load_mass" valueReference="112" description="Load mass M including the piston (seed 000 Fig. 5: 50 kg)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Mass" unit="kg" start="50" min="0"/>
+      <Real declaredType="Mass" unit="kg" start="50" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="load_damping" valueReference="113" description="Viscous load and seal friction B (seed 000 Fig. 5: 700 N.s/m)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="TranslationalDampingConstant" unit="N.s/m" start="700" min="0"/>
@@ -193,10 +193,10 @@
       <Real declaredType="TranslationalSpringConstant" unit="N/m" start="0" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="position_start" valueReference="115" description="Initial piston position, within [0, stroke]" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Position" unit="m" displayUnit="mm" start="0.04"/>
+      <Real declaredType="Position" unit="m" displayUnit="mm" start="0.04" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="pressure_b_start" valueReference="116" description="Initial pressure in chamber B; chamber A starts at alpha * pressure_b_start so F(0) = 0" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="8000000"/>
+      <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="8000000" min="-100000"/>
     </ScalarVariable>
     <ScalarVariable name="compensation_gain" valueReference="300" description="Load motion compensation gain c: 1 = nominal, 0 = off, 0.8 = 20 % under-, 1.2 = 20 % over-compensated" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Dimensionless" unit="1" start="1" min="0" max="10"/>
@@ -217,7 +217,7 @@
       <Real declaredType="Time" unit="s" start="0" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="sample_period" valueReference="306" description="Controller period the gains are tuned for; use the master's communication step" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" displayUnit="ms" start="1e-4" min="0" max="0.1"/>
+      <Real declaredType="Time" unit="s" displayUnit="ms" start="1e-4" min="2.2250738585072014e-308" max="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="proportional_gain_used" valueReference="400" description="K_p in use" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="ForceToCommandGain" unit="1/N"/>

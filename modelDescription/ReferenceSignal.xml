@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ReferenceSignal" guid="{45adeb3c-e5f2-5c11-937f-23082c4efa89}" description="Reference signal for closed-loop experiments: step, ramp, sine, linear chirp or rectangular impulse" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ReferenceSignal" guid="{edf25aa4-1440-589a-a25e-1fde335da4c2}" description="Reference signal for closed-loop experiments: step, ramp, sine, linear chirp or rectangular impulse" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ReferenceSignal" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -60,10 +60,10 @@
       <Real declaredType="Frequency" unit="Hz" start="10" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="duration" valueReference="106" description="Ramp rise time; chirp sweep time; must be positive" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" start="1" min="0"/>
+      <Real declaredType="Time" unit="s" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="pulse_width" valueReference="107" description="Impulse width; the area is exact when it is a whole number of communication steps" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Time" unit="s" displayUnit="ms" start="0.001" min="0"/>
+      <Real declaredType="Time" unit="s" displayUnit="ms" start="0.001" min="2.2250738585072014e-308"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SeaImpedanceController" guid="{2f98fd43-f41b-5245-8326-9a478ad787c6}" description="Cascaded impedance and torque controller of a series elastic actuator with critically damped gains (seed 002)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SeaImpedanceController" guid="{f2e38a69-b26f-5f42-a9d2-cae0fbe79dab}" description="Cascaded impedance and torque controller of a series elastic actuator with critically damped gains (seed 002)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SeaImpedanceController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -110,10 +110,10 @@
       <Real declaredType="Torque" unit="N.m"/>
     </ScalarVariable>
     <ScalarVariable name="natural_frequency" valueReference="100" description="Natural frequency f_n of the critically damped closed loop, S(16)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Frequency" unit="Hz" start="14" min="0"/>
+      <Real declaredType="Frequency" unit="Hz" start="14" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="gain_scale" valueReference="101" description="Gain scale GS of S(18): torque gains times GS, impedance gains divided by GS" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Dimensionless" unit="1" start="1" min="0"/>
+      <Real declaredType="Dimensionless" unit="1" start="1" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="gain_mode" valueReference="102" description="How the gains are chosen: critically damped from natural_frequency, or manual" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="GainMode" start="1"/>
@@ -131,10 +131,10 @@
       <Real declaredType="TorqueRateToCurrentGain" unit="A.s/(N.m)" start="0.067" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="velocity_filter_frequency" valueReference="110" description="Corner f_qd of the joint-velocity low-pass filter Q_qd" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Frequency" unit="Hz" start="50" min="0"/>
+      <Real declaredType="Frequency" unit="Hz" start="50" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="torque_derivative_filter_frequency" valueReference="111" description="Corner f_td of the torque-error-derivative low-pass filter Q_td" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="Frequency" unit="Hz" start="100" min="0"/>
+      <Real declaredType="Frequency" unit="Hz" start="100" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="torque_feedback_delay" valueReference="112" description="Delay T_t of the spring-torque feedback" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Time" unit="s" displayUnit="ms" start="5e-4" min="0" max="1"/>
@@ -145,23 +145,23 @@
     <ScalarVariable name="damping_feedback_delay" valueReference="114" description="Delay T_qd of the joint-velocity feedback of the damping loop" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Time" unit="s" displayUnit="ms" start="5e-4" min="0" max="1"/>
     </ScalarVariable>
-    <ScalarVariable name="motor_inertia" valueReference="120" description="Model: motor inertia I_m in joint coordinates" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="MomentOfInertia" unit="kg.m2" start="0.2223" min="0"/>
+    <ScalarVariable name="motor_inertia" valueReference="120" description="Motor and drivetrain inertia I_m reflected to the joint (times N^2); must be positive" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="MomentOfInertia" unit="kg.m2" start="0.2223" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="motor_damping" valueReference="121" description="Model: motor damping b_m in joint coordinates" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="motor_damping" valueReference="121" description="Viscous motor and drivetrain friction b_m reflected to the joint (times N^2)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="RotationalDampingConstant" unit="N.m.s/rad" start="1.383" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="spring_stiffness" valueReference="122" description="Model: spring stiffness k" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="RotationalSpringConstant" unit="N.m/rad" start="219" min="0"/>
+    <ScalarVariable name="spring_stiffness" valueReference="122" description="Series spring stiffness k in joint coordinates; must be positive" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="RotationalSpringConstant" unit="N.m/rad" start="219" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="joint_inertia" valueReference="123" description="Model: joint inertia I_j" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="MomentOfInertia" unit="kg.m2" start="0.014" min="0"/>
+    <ScalarVariable name="joint_inertia" valueReference="123" description="Joint (load-side) inertia I_j; must be positive" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="MomentOfInertia" unit="kg.m2" start="0.014" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="joint_damping" valueReference="124" description="Model: joint damping b_j" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="joint_damping" valueReference="124" description="Viscous joint friction b_j" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="RotationalDampingConstant" unit="N.m.s/rad" start="0.0959" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="current_gain" valueReference="125" description="Model: current-to-torque gain beta = eta N k_tau" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="TorqueConstant" unit="N.m/A" start="5.134" min="0"/>
+    <ScalarVariable name="current_gain" valueReference="125" description="Current-to-joint-torque gain beta = eta N k_tau, seed 002 S(8); must be positive" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="TorqueConstant" unit="N.m/A" start="5.134" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="stiffness_gain_used" valueReference="200" description="K_q in use" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="RotationalSpringConstant" unit="N.m/rad"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SeaPlant" guid="{d17f30ec-c013-5781-8bb6-d0a4556dc6f0}" description="Series elastic actuator in joint coordinates: motor, spring and joint inertia (UT-SEA, seed 002)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SeaPlant" guid="{69f3d05c-4f00-5d36-933a-b800e303f8a5}" description="Series elastic actuator in joint coordinates: motor, spring and joint inertia (UT-SEA, seed 002)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SeaPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -86,22 +86,22 @@
       <Real declaredType="AngularVelocity" unit="rad/s" displayUnit="deg/s"/>
     </ScalarVariable>
     <ScalarVariable name="motor_inertia" valueReference="100" description="Motor and drivetrain inertia I_m reflected to the joint (times N^2); must be positive" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="MomentOfInertia" unit="kg.m2" start="0.2223" min="0"/>
+      <Real declaredType="MomentOfInertia" unit="kg.m2" start="0.2223" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="motor_damping" valueReference="101" description="Viscous motor and drivetrain friction b_m reflected to the joint (times N^2)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="RotationalDampingConstant" unit="N.m.s/rad" start="1.383" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="spring_stiffness" valueReference="102" description="Series spring stiffness k in joint coordinates; must be positive" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="RotationalSpringConstant" unit="N.m/rad" start="219" min="0"/>
+      <Real declaredType="RotationalSpringConstant" unit="N.m/rad" start="219" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="joint_inertia" valueReference="103" description="Joint (load-side) inertia I_j; must be positive" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="MomentOfInertia" unit="kg.m2" start="0.014" min="0"/>
+      <Real declaredType="MomentOfInertia" unit="kg.m2" start="0.014" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="joint_damping" valueReference="104" description="Viscous joint friction b_j" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="RotationalDampingConstant" unit="N.m.s/rad" start="0.0959" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="current_gain" valueReference="105" description="Current-to-joint-torque gain beta = eta N k_tau, seed 002 S(8); must be positive" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="TorqueConstant" unit="N.m/A" start="5.134" min="0"/>
+      <Real declaredType="TorqueConstant" unit="N.m/A" start="5.134" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="motor_angle_start" valueReference="106" description="Initial motor angle q_m(0); the motor starts at rest" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Angle" unit="rad" displayUnit="deg" start="0"/>

@@ -87,36 +87,6 @@ fn reached(t: f64, edge: f64) -> bool {
 }
 
 impl Signal {
-    /// Check the parameters; Err names the offending one.
-    pub fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
-        for (name, v) in [
-            ("amplitude", self.amplitude),
-            ("offset", self.offset),
-            ("start_time", self.start_time),
-        ] {
-            if !v.is_finite() {
-                return Err((name, v, "must be finite"));
-            }
-        }
-        for (name, v) in [
-            ("frequency", self.frequency),
-            ("frequency_end", self.frequency_end),
-        ] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err((name, v, "must not be negative"));
-            }
-        }
-        for (name, v) in [
-            ("duration", self.duration),
-            ("pulse_width", self.pulse_width),
-        ] {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err((name, v, "must be positive"));
-            }
-        }
-        Ok(())
-    }
-
     /// y(t).
     pub fn value(&self, t: f64) -> f64 {
         let tau = t - self.start_time;

@@ -14,6 +14,7 @@ use actuator_fmus::fmi_sys::fmi2::*;
 use actuator_fmus::models::{
     ElectricActuator, HydraulicActuator, SeaImpedanceController, SeaPlant,
 };
+use actuator_fmus::each_fmu;
 use c_master::{callbacks, last_message, leaked_callbacks};
 
 fn first_real<M: FmuModel>(causality: Causality, fixed: bool) -> (u32, f64) {

@@ -8,10 +8,7 @@ use std::ptr::null_mut;
 use actuator_fmus::fmi2::instance::Value;
 use actuator_fmus::fmi2::{abi, BaseType, Causality, FmuModel, Instance, Kind};
 use actuator_fmus::fmi_sys::fmi2::*;
-use actuator_fmus::models::{
-    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
-    SeaImpedanceController, SeaPlant,
-};
+use actuator_fmus::each_fmu;
 
 fn inputs<M: FmuModel>() -> Vec<u32> {
     M::variables()
@@ -29,18 +26,39 @@ fn outputs<M: FmuModel>() -> Vec<u32> {
         .collect()
 }
 
-/// 200 steps of instance `seed`, each instance driven by its own input signal.
+/// The first Real parameter with a non-zero start value: what makes
+/// instances of a model without inputs differ.
+fn scaled_parameter<M: FmuModel>() -> Option<(u32, f64)> {
+    M::variables().iter().find_map(|v| match v.kind {
+        Kind::Real {
+            start: Some(x), ..
+        } if v.causality == Causality::Parameter && x != 0.0 => Some((v.value_reference, x)),
+        _ => None,
+    })
+}
+
+/// 200 steps of instance `seed`, each instance driven by its own input
+/// signal; a model with no input (a signal source, whose signal starts at
+/// 0.1 s by default) gets its own value of a parameter and 2000 steps.
 fn trajectory<M: FmuModel>(seed: usize) -> Vec<f64> {
     let (ins, outs) = (inputs::<M>(), outputs::<M>());
     let mut inst = Instance::<M>::in_process(&format!("i{seed}"));
+    if ins.is_empty() {
+        let (vr, x) = scaled_parameter::<M>().expect("a parameter to vary");
+        let x = x * (1.0 + seed as f64 / 100.0);
+        inst.set(BaseType::Real, &[vr], |_| Value::Real(x)).unwrap();
+    }
     inst.enter_initialization_mode().unwrap();
     inst.exit_initialization_mode().unwrap();
     let mut result = Vec::new();
-    for k in 0..200 {
+    let steps = if ins.is_empty() { 2000 } else { 200 };
+    for k in 0..steps {
         let t = k as f64 * 1e-4;
         let u = 0.05 * (1.0 + seed as f64 / 100.0) * (300.0 * t).sin();
-        inst.set(BaseType::Real, &ins[..1], |_| Value::Real(u))
-            .unwrap();
+        if !ins.is_empty() {
+            inst.set(BaseType::Real, &ins[..1], |_| Value::Real(u))
+                .unwrap();
+        }
         inst.do_step(t, 1e-4).unwrap();
         inst.get(BaseType::Real, &outs, |_, v| {
             if let Value::Real(x) = v {
@@ -90,12 +108,7 @@ fn alone() -> std::sync::MutexGuard<'static, ()> {
 #[test]
 fn hundred_instances_on_four_threads_match_sequential_runs() {
     let _alone = alone();
-    concurrent_equals_sequential::<HydraulicActuator>();
-    concurrent_equals_sequential::<ElectricActuator>();
-    concurrent_equals_sequential::<HydraulicForceController>();
-    concurrent_equals_sequential::<ElectricTorqueController>();
-    concurrent_equals_sequential::<SeaPlant>();
-    concurrent_equals_sequential::<SeaImpedanceController>();
+    each_fmu!(concurrent_equals_sequential);
 }
 
 fn resident_kib() -> usize {
@@ -152,19 +165,21 @@ fn cycle<M: FmuModel>(n: usize) {
 #[test]
 fn ten_thousand_instantiate_free_cycles_do_not_grow_memory() {
     fn check<M: FmuModel>() {
-        cycle::<M>(500); // warm up the allocator
+        // Warm up the allocator; the auto-tuning controllers initialise in
+        // ~10 ms, so they run as many cycles as fit in about 3 s (>= 200).
+        let start = std::time::Instant::now();
+        cycle::<M>(50);
+        let per_cycle = start.elapsed().as_secs_f64() / 50.0;
+        let n = ((3.0 / per_cycle) as usize).clamp(200, 10_000);
         let before = resident_kib();
-        cycle::<M>(10_000);
+        cycle::<M>(n);
         let grown = resident_kib().saturating_sub(before);
         println!(
-            "{}: resident memory grew by {grown} KiB over 10,000 cycles",
+            "{}: resident memory grew by {grown} KiB over {n} cycles",
             M::NAME
         );
         assert!(grown < 2048, "{}: grew {grown} KiB", M::NAME);
     }
     let _alone = alone();
-    check::<HydraulicActuator>();
-    check::<ElectricActuator>();
-    check::<SeaPlant>();
-    check::<SeaImpedanceController>();
+    each_fmu!(check);
 }

@@ -1,4 +1,4 @@
-//! The fuzz targets of `fuzz/` (issue 6, item 4) run as an ordinary test:
+//! The fuzz targets of `fuzz/` run as an ordinary test:
 //! a fixed-seed stream of pseudo-random inputs, plus mutations of valid
 //! serialised states of every model, fed through the same target
 //! functions the libFuzzer binaries call. No input may crash (panic,
@@ -7,10 +7,8 @@
 #[path = "../fuzz/src/lib.rs"]
 mod targets;
 
-use actuator_fmus::models::{
-    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
-    ReferenceSignal, SeaImpedanceController, SeaPlant,
-};
+use actuator_fmus::fmi2::FmuModel;
+use actuator_fmus::models::{for_each_fmu, FmuVisitor};
 
 /// xorshift64*: deterministic, no dependency.
 struct Rng(u64);
@@ -68,20 +66,22 @@ fn mutate(rng: &mut Rng, mut v: Vec<u8>) -> Vec<u8> {
 
 #[test]
 fn deserialize_state_target_survives_random_and_mutated_states() {
-    let seeds = [
-        targets::valid_state::<HydraulicActuator>(10),
-        targets::valid_state::<ElectricActuator>(10),
-        targets::valid_state::<HydraulicForceController>(10),
-        targets::valid_state::<ElectricTorqueController>(10),
-        targets::valid_state::<SeaPlant>(10),
-        targets::valid_state::<SeaImpedanceController>(10),
-        targets::valid_state::<ReferenceSignal>(10),
-    ];
+    // A valid serialised state of every registered model, in registry
+    // order, so the first byte of a body picks the same model in the target.
+    struct Seeds(Vec<Vec<u8>>);
+    impl FmuVisitor for Seeds {
+        fn visit<M: FmuModel>(&mut self) {
+            self.0.push(targets::valid_state::<M>(10));
+        }
+    }
+    let mut seeds = Seeds(Vec::new());
+    for_each_fmu(&mut seeds);
+    let seeds = seeds.0;
     let mut rng = Rng(0x5EED_0006);
     let n = cases();
     let start = std::time::Instant::now();
     for k in 0..n {
-        let model = rng.below(7);
+        let model = rng.below(seeds.len());
         let mode = rng.next() as u8;
         let body = match k % 3 {
             // Raw mutated serialised state (envelope checks).

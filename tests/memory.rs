@@ -10,10 +10,7 @@ use std::sync::atomic::{AtomicIsize, Ordering};
 
 use actuator_fmus::fmi2::instance::Value;
 use actuator_fmus::fmi2::{BaseType, FmuModel, Instance};
-use actuator_fmus::models::{
-    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
-    ReferenceSignal, SeaImpedanceController, SeaPlant,
-};
+use actuator_fmus::each_fmu;
 
 const N: usize = 10_000;
 
@@ -73,11 +70,5 @@ fn many<M: FmuModel>() {
 
 #[test]
 fn ten_thousand_live_instances_of_each_fmu() {
-    many::<HydraulicActuator>();
-    many::<ElectricActuator>();
-    many::<SeaPlant>();
-    many::<SeaImpedanceController>();
-    many::<ReferenceSignal>();
-    many::<HydraulicForceController>();
-    many::<ElectricTorqueController>();
+    each_fmu!(many);
 }

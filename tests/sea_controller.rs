@@ -73,8 +73,28 @@ fn natural_frequency_without_positive_gains_is_an_error_naming_it() {
         err.contains("natural_frequency") && err.contains('5'),
         "{err}"
     );
-    assert!(Ctrl::try_new(&[("torque_feedback_delay", 2.0)]).is_err());
-    assert!(Ctrl::try_new(&[("velocity_filter_frequency", 0.0)]).is_err());
+    // A rule between f_n and the model, so checked at initialisation.
+    assert!(err.contains("fmi2ExitInitializationMode"), "{err}");
+    // Out of the declared ranges: refused when set, naming the parameter.
+    for (name, value) in [
+        ("natural_frequency", 0.0),
+        ("gain_scale", 0.0),
+        ("torque_feedback_delay", 2.0),
+        ("velocity_filter_frequency", 0.0),
+        ("torque_derivative_filter_frequency", 0.0),
+        ("motor_inertia", 0.0),
+        ("current_gain", -1.0),
+        ("joint_damping", -1e-3),
+        ("stiffness_gain", -1.0),
+    ] {
+        let err = Ctrl::try_new(&[(name, value)])
+            .err()
+            .unwrap_or_else(|| panic!("{name} = {value} accepted"));
+        assert!(
+            err.contains("fmi2SetReal") && err.contains(name),
+            "{name} = {value}: {err}"
+        );
+    }
 }
 
 /// The controller's current for smooth measurements sampled every `h`.

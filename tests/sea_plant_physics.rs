@@ -1,5 +1,6 @@
 //! SeaPlant physics against independent calculations: closed forms written
-//! out here from SPEC.md and seed 002 S(1)-(9), not the model's code.
+//! out here from docs/model-reference.md and seed 002 S(1)-(9), not the
+//! model's code.
 
 mod common;
 
@@ -11,7 +12,8 @@ use std::f64::consts::PI;
 
 type Sea = Sim<SeaPlant>;
 
-// SPEC.md defaults, restated so the tests do not read them from the model.
+// docs/model-reference.md defaults, restated so the tests do not read them
+// from the model.
 const I_M: f64 = 0.2223;
 const B_M: f64 = 1.383;
 const K: f64 = 219.0;
@@ -227,6 +229,8 @@ fn e_out_of_range_parameters_are_rejected_by_name() {
             .err()
             .unwrap_or_else(|| panic!("{name} = {value} accepted"));
         assert!(err.contains(name), "{name} = {value}: {err}");
+        // The declared range refuses it when it is set, before initialisation.
+        assert!(err.contains("fmi2SetReal"), "{name} = {value}: {err}");
     }
     // The undamped plant is physical.
     assert!(Sea::try_new(&[("motor_damping", 0.0), ("joint_damping", 0.0)]).is_ok());

@@ -1,5 +1,5 @@
 //! Seed 000 linear analysis and PID tuning against independent references:
-//! hand formulas from SPEC.md and the paper (constants restated here), the
+//! hand formulas from docs/model-reference.md and the paper (constants restated here), the
 //! nonlinear plant models simulated in-process, and a second evaluation of
 //! the sampled loops that shares no code with the tuner (the ZOH frequency
 //! response as an aliasing sum of the continuous plant, the PID's C(z)
@@ -23,7 +23,8 @@ use std::f64::consts::PI;
 
 type C64 = Complex<f64>;
 
-// SPEC.md defaults, restated so the tests do not read them from the code.
+// docs/model-reference.md defaults, restated so the tests do not read them
+// from the code.
 const D_P: f64 = 0.016;
 const D_R: f64 = 0.010;
 const STROKE: f64 = 0.08;
@@ -619,5 +620,261 @@ fn a_load_spring_tunes_and_the_poles_confirm_its_gain_reduction_margin() {
         // And up: the gain margin is where the loop goes unstable the other way.
         assert!(largest_pole(0.9 * m.gain_margin) < 1.0, "{k} N/m");
         assert!(largest_pole(1.1 * m.gain_margin) > 1.0, "{k} N/m");
+    }
+}
+
+/// Unit checks of `analysis::electric_linear` on the ElectricActuator
+/// defaults (here because the defaults are the FMU's declared start values).
+mod electric_linear_forms {
+    use super::electric_defaults;
+    use actuator_fmus::analysis::electric_linear::{
+        compensation_gains, denominator, fig8_poles, load_velocity_per_voltage, load_zero,
+        torque_per_voltage, Compensation, Placement,
+    };
+    use actuator_fmus::analysis::poly::Poly;
+    use actuator_fmus::analysis::tf::{FreqResponse, Tf};
+    use nalgebra::Complex;
+
+    #[test]
+    fn h7_equals_the_h17_equations_solved_at_each_frequency() {
+        // Solve H(17) as a 2x2 linear system in (theta_m, theta_l) at s.
+        let p = electric_defaults();
+        let g = torque_per_voltage(&p, Compensation::NONE);
+        let (n, kte) = (p.gear_ratio, p.transmission_stiffness);
+        for w in [0.3, 10.0, 250.0, 4000.0] {
+            let s = Complex::new(0.0, w);
+            let bm = p.motor_damping + p.torque_constant * p.back_emf_constant / p.resistance;
+            // [a11 a12; a21 a22] [th_m; th_l] = [K_i/R V; 0], V = 1
+            let a11 = s * s * p.motor_inertia + s * bm + kte / (n * n);
+            let a12 = Complex::new(-kte / n, 0.0);
+            let a21 = Complex::new(-kte / n, 0.0);
+            let a22 = s * s * p.load_inertia + s * p.load_damping + kte;
+            let det = a11 * a22 - a12 * a21;
+            let rhs = p.torque_constant / p.resistance;
+            let th_m = a22 * rhs / det;
+            let th_l = -a21 * rhs / det;
+            let t_l = (th_m / n - th_l) * kte;
+            assert!((g.eval(s) - t_l).norm() < 1e-10 * t_l.norm(), "w {w}");
+        }
+    }
+
+    #[test]
+    fn exact_compensation_cancels_the_load_pole() {
+        let p = electric_defaults();
+        let full = denominator(&p, Compensation::EXACT);
+        assert!(full.eval_real(load_zero(&p)).abs() < 1e-9 * full.coeff(0).abs().max(1.0));
+        let reduced = torque_per_voltage(&p, Compensation::EXACT);
+        let cubic = Tf::new(
+            Poly::new(vec![p.load_damping, p.load_inertia])
+                .scale(p.torque_constant * p.transmission_stiffness * p.gear_ratio),
+            full,
+        );
+        for w in [1.0, 100.0, 1000.0] {
+            let s = Complex::new(0.0, w);
+            assert!((reduced.eval(s) - cubic.eval(s)).norm() < 1e-9 * reduced.eval(s).norm());
+        }
+        // No load parameter left in the reduced form.
+        let mut q = p;
+        q.load_inertia = 7.0;
+        q.load_damping = 0.2;
+        assert_eq!(torque_per_voltage(&q, Compensation::EXACT), reduced);
+    }
+
+    #[test]
+    fn load_velocity_is_torque_over_the_load_impedance() {
+        let p = electric_defaults();
+        let t = torque_per_voltage(&p, Compensation::NONE);
+        let w = load_velocity_per_voltage(&p, Compensation::NONE);
+        assert_eq!(t.den, w.den);
+        for x in [0.5, 50.0, 5000.0] {
+            let s = Complex::new(0.0, x);
+            let z = s * p.load_inertia + p.load_damping;
+            assert!((w.eval(s) * z - t.eval(s)).norm() < 1e-12 * t.eval(s).norm());
+        }
+    }
+
+    #[test]
+    fn compensation_gains_match_h11() {
+        let p = electric_defaults();
+        let (kv, ka) = compensation_gains(&p);
+        // Defaults: N R / K_i = 1000; K_i K_w / R + B_m = 0.0101; J_m = 4e-5.
+        assert!((kv - 10.1).abs() < 1e-12 && (ka - 0.04).abs() < 1e-15);
+    }
+
+    #[test]
+    fn fig8_ordering_under_and_over() {
+        let p = electric_defaults();
+        for c in [0.5, 0.8, 0.95] {
+            let f = fig8_poles(
+                &p,
+                Compensation {
+                    gain: c,
+                    acceleration: true,
+                },
+            );
+            assert_eq!(f.placement, Placement::BothLeft, "c = {c}: {:?}", f.poles);
+        }
+        for c in [1.05, 1.2, 1.5] {
+            let f = fig8_poles(
+                &p,
+                Compensation {
+                    gain: c,
+                    acceleration: true,
+                },
+            );
+            assert_eq!(
+                f.placement,
+                Placement::OneEachSide,
+                "c = {c}: {:?}",
+                f.poles
+            );
+        }
+        assert_eq!(
+            fig8_poles(&p, Compensation::EXACT).placement,
+            Placement::Cancelled
+        );
+    }
+}
+
+/// Unit checks of `analysis::hydraulic_linear` on the HydraulicActuator
+/// defaults (here because the defaults are the FMU's declared start values).
+mod hydraulic_linear_forms {
+    use super::hydraulic_defaults;
+    use actuator_fmus::analysis::hydraulic_linear::{linearise, OperatingPoint};
+    use actuator_fmus::analysis::tf::FreqResponse;
+    use nalgebra::Complex;
+
+    #[test]
+    fn gains_are_the_derivatives_of_the_orifice_law() {
+        // Open spool, both directions: finite differences of valve_flows.
+        let p = hydraulic_defaults();
+        for (xs, pa, pb) in [(0.3, 6e6, 7e6), (-0.4, 5e6, 9e6)] {
+            let op = OperatingPoint {
+                position: 0.03,
+                pressure_a: pa,
+                pressure_b: pb,
+                spool: xs,
+                direction: 0.0,
+            };
+            let l = linearise(&p, &op);
+            let (dx, dpr) = (1e-6, 10.0);
+            let q = |x: f64, a: f64, b: f64| p.valve_flows(x, a, b);
+            let kqa = (q(xs + dx, pa, pb).0 - q(xs - dx, pa, pb).0) / (2.0 * dx);
+            let kqb = (q(xs + dx, pa, pb).1 - q(xs - dx, pa, pb).1) / (2.0 * dx);
+            let kpa = (q(xs, pa + dpr, pb).0 - q(xs, pa - dpr, pb).0) / (2.0 * dpr);
+            let kpb = (q(xs, pa, pb + dpr).1 - q(xs, pa, pb - dpr).1) / (2.0 * dpr);
+            for (got, want) in [(l.k_qa, kqa), (l.k_qb, kqb), (l.k_pa, kpa), (l.k_pb, kpb)] {
+                assert!((got - want).abs() < 1e-6 * want.abs(), "{got} vs {want}");
+            }
+            assert!(l.k_pa < 0.0 && l.k_pb > 0.0 && l.k_pe < 0.0);
+        }
+    }
+
+    #[test]
+    fn k_pe_is_df_derivative_of_q_e_under_the_steady_pressure_split() {
+        // H(16) = dQ_e/dF along dp_a = dF/(A_p(1+alpha^3)), dp_b = -alpha^2 dp_a.
+        let p = hydraulic_defaults();
+        let op = OperatingPoint {
+            position: 0.05,
+            pressure_a: 7e6,
+            pressure_b: 6e6,
+            spool: 0.2,
+            direction: 0.0,
+        };
+        let l = linearise(&p, &op);
+        let df = 1.0;
+        let dpa = df / (l.area_p * (1.0 + l.alpha.powi(3)));
+        let qe = |s: f64| {
+            let o = OperatingPoint {
+                pressure_a: op.pressure_a + s * dpa,
+                pressure_b: op.pressure_b - s * l.alpha * l.alpha * dpa,
+                ..op
+            };
+            linearise(&p, &o).q_e
+        };
+        let fd = (qe(1.0) - qe(-1.0)) / (2.0 * df);
+        assert!(
+            (fd - l.k_pe).abs() < 1e-6 * l.k_pe.abs(),
+            "{fd} vs {}",
+            l.k_pe
+        );
+    }
+
+    #[test]
+    fn centred_valve_has_no_flow_pressure_gain_and_h5_stays_finite() {
+        let p = hydraulic_defaults();
+        for dir in [1.0, -1.0] {
+            let l = linearise(&p, &OperatingPoint::at_start(&p, dir));
+            assert!(l.k_pa == 0.0 && l.k_pb == 0.0 && l.k_pe == 0.0);
+            let g = l.force_per_spool(0.0);
+            // DC gain K_qe B / A_e: steady load speed K_qe x_s / A_e times B.
+            let dc = l.k_qe * l.damping / l.a_e;
+            assert!((g.dc_gain() - dc).abs() < 1e-9 * dc);
+            // Compensated: pure integrator K_th K_qe / s.
+            let c = l.force_per_spool(1.0);
+            let s = Complex::new(0.0, 7.0);
+            let want = l.k_th * l.k_qe / s;
+            assert!((c.eval(s) - want).norm() < 1e-12 * want.norm());
+        }
+        // The retracting branch sees the lower drop p_a - p_t into A.
+        let up = linearise(&p, &OperatingPoint::at_start(&p, 1.0));
+        let down = linearise(&p, &OperatingPoint::at_start(&p, -1.0));
+        assert!(down.k_qa < up.k_qa && (down.k_qb - up.k_qb).abs() < 1e-3 * up.k_qb);
+    }
+
+    #[test]
+    fn h5_matches_the_papers_form_when_k_pe_is_not_zero() {
+        let p = hydraulic_defaults();
+        let op = OperatingPoint {
+            position: 0.02,
+            pressure_a: 9e6,
+            pressure_b: 5e6,
+            spool: 0.1,
+            direction: 0.0,
+        };
+        let l = linearise(&p, &op);
+        let g = l.force_per_spool(0.0);
+        for w in [1.0, 30.0, 400.0, 5e3] {
+            let s = Complex::new(0.0, w);
+            let load = s * l.mass + l.damping;
+            let paper = (load * (l.k_qe / l.k_pe))
+                / (load * (s / (l.k_th * l.k_pe) - 1.0) + l.a_e / l.k_pe);
+            assert!((g.eval(s) - paper).norm() < 1e-9 * paper.norm());
+        }
+        // Under-compensation keeps a fraction of the load feedback.
+        let half = l.force_per_spool(0.5);
+        let s = Complex::new(0.0, 50.0);
+        let load = s * l.mass + l.damping;
+        let want = load * (l.k_th * l.k_qe) / (load * (s - l.k_th * l.k_pe) + 0.5 * l.k_th * l.a_e);
+        assert!((half.eval(s) - want).norm() < 1e-9 * want.norm());
+    }
+
+    #[test]
+    fn velocity_is_force_over_the_load_impedance() {
+        let mut p = hydraulic_defaults();
+        for k_l in [0.0, 2e5] {
+            p.load_stiffness = k_l;
+            let l = linearise(&p, &OperatingPoint::at_start(&p, 1.0));
+            let (f, v) = (l.force_per_command(0.0), l.velocity_per_command(0.0));
+            assert_eq!(f.den, v.den);
+            for w in [2.0, 300.0, 3000.0] {
+                let s = Complex::new(0.0, w);
+                let z = s * l.mass + l.damping + l.stiffness / s;
+                assert!((v.eval(s) * z - f.eval(s)).norm() < 1e-9 * f.eval(s).norm());
+            }
+        }
+    }
+
+    #[test]
+    fn load_spring_form_equals_the_damper_form_when_the_spring_vanishes() {
+        let mut p = hydraulic_defaults();
+        let l0 = linearise(&p, &OperatingPoint::at_start(&p, 1.0));
+        p.load_stiffness = 1e-9;
+        let l1 = linearise(&p, &OperatingPoint::at_start(&p, 1.0));
+        let (g0, g1) = (l0.force_per_command(0.0), l1.force_per_command(0.0));
+        for w in [3.0, 100.0, 2000.0] {
+            let s = Complex::new(0.0, w);
+            assert!((g0.eval(s) - g1.eval(s)).norm() < 1e-6 * g0.eval(s).norm());
+        }
     }
 }

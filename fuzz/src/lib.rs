@@ -1,4 +1,4 @@
-//! Fuzz targets for the FMUs' C ABI (issue 6, item 4), shared by the
+//! Fuzz targets for the FMUs' C ABI (no input may crash or hang an FMU), shared by the
 //! libFuzzer binaries in `fuzz_targets/` (`cargo fuzz run <target>`) and by
 //! the fixed-seed replay in `tests/fuzz_smoke.rs` (plain `cargo test`).
 //!
@@ -24,25 +24,7 @@ use std::ptr::{null, null_mut};
 use actuator_fmus::fmi2::abi::{self, FATAL, OK};
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind};
 use actuator_fmus::fmi_sys::fmi2::*;
-use actuator_fmus::models::{
-    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
-    ReferenceSignal, SeaImpedanceController, SeaPlant,
-};
-
-/// Dispatch on a byte to one of the seven models.
-macro_rules! by_model {
-    ($byte:expr, $f:ident, $($arg:expr),*) => {
-        match $byte % 7 {
-            0 => $f::<HydraulicActuator>($($arg),*),
-            1 => $f::<ElectricActuator>($($arg),*),
-            2 => $f::<HydraulicForceController>($($arg),*),
-            3 => $f::<ElectricTorqueController>($($arg),*),
-            4 => $f::<SeaPlant>($($arg),*),
-            5 => $f::<SeaImpedanceController>($($arg),*),
-            _ => $f::<ReferenceSignal>($($arg),*),
-        }
-    };
-}
+use actuator_fmus::models::{visit_fmu_at, FmuVisitor};
 
 /// Our FMUs always log through the format "%s" and one string, so a
 /// fixed-argument callee is called correctly (see tests/abi.rs).
@@ -110,7 +92,7 @@ fn real_outputs<M: FmuModel>() -> Vec<u32> {
         .collect()
 }
 
-/// The envelope of `src/fmi2/fmu_state.rs`, written out independently.
+/// The envelope of `fmi2-export/src/fmu_state.rs`, written out independently.
 fn envelope(guid: &str, payload: &[u8]) -> Vec<u8> {
     let mut out = b"AFMUSTAT".to_vec();
     out.extend_from_slice(&1u16.to_le_bytes());
@@ -175,7 +157,14 @@ pub fn deserialize_state(data: &[u8]) {
     if data.len() < 2 {
         return;
     }
-    by_model!(data[0], deserialize_into, data[1], &data[2..]);
+    // The first byte picks the model from the registry.
+    struct Deserialize<'a>(u8, &'a [u8]);
+    impl FmuVisitor for Deserialize<'_> {
+        fn visit<M: FmuModel>(&mut self) {
+            deserialize_into::<M>(self.0, self.1);
+        }
+    }
+    visit_fmu_at(data[0] as usize, &mut Deserialize(data[1], &data[2..]));
 }
 
 fn deserialize_into<M: FmuModel>(mode: u8, bytes: &[u8]) {
@@ -281,7 +270,13 @@ pub fn call_sequence(data: &[u8]) {
     if data.is_empty() {
         return;
     }
-    by_model!(data[0], call_sequence_on, &data[1..]);
+    struct Sequence<'a>(&'a [u8]);
+    impl FmuVisitor for Sequence<'_> {
+        fn visit<M: FmuModel>(&mut self) {
+            call_sequence_on::<M>(self.0);
+        }
+    }
+    visit_fmu_at(data[0] as usize, &mut Sequence(&data[1..]));
 }
 
 const MAX_CALLS: usize = 256;

@@ -2,7 +2,7 @@
 scripts wrote into report/ and the criterion lines they printed (which
 scripts/main.sh tees into report/criteria.txt).
 
-One section per experiment E1-E8 of SPEC.md: what the paper's figure shows
+One section per experiment E1-E8 of docs/model-reference.md: what the paper's figure shows
 (the seeds carry no images, so a sentence or two and the numbers the paper
 prints), our figures beside it, links to the CSV data, and the criterion
 verdict lines. Table I (seed 002) is an HTML table with the paper's numbers
@@ -39,7 +39,7 @@ TABLE1_COLUMNS = [("k_q", "K<sub>q</sub> [N.m/rad]", 2), ("b_q", "B<sub>q</sub> 
 SEED000 = "seed 000: Boaventura et al., <i>On the role of load motion compensation in high-performance force control</i>"
 SEED002 = "seed 002: Zhao, Paine and Sentis, <i>Feedback parameter selection for impedance control of series elastic actuators</i>"
 
-# Each experiment: SPEC set-up and criterion, what the paper's figure shows
+# Each experiment: set-up and acceptance criterion (docs/model-reference.md), what the paper's figure shows
 # (with the numbers it prints), and our files. Figures: (png, caption).
 EXPERIMENTS = [
     {
@@ -290,7 +290,7 @@ def section(exp: dict, report: Path, criteria: dict[str, list[dict]]) -> str:
   <div class="paperbox"><b>The paper ({exp['paper']})</b><br><span class="small">{exp['seed']}</span>
    <p>{exp['figure']}</p></div>
   <p><b>Set-up.</b> {exp['setup']}</p>
-  <p><b>Acceptance criterion (SPEC).</b> {exp['criterion']}</p>
+  <p><b>Acceptance criterion.</b> {exp['criterion']}</p>
   <p><b>Data</b></p><ul class="data">{data}</ul>
  </div>
  <div>{''.join(figs)}</div>
@@ -327,7 +327,7 @@ in words with the numbers they print. <span id="img-status">figure check runs wh
 <table class="summary"><tr><th>experiment</th><th>what</th><th>paper</th><th>criterion</th></tr>{rows}</table>
 <p class="small">Verdicts are parsed from <a href="criteria.txt">criteria.txt</a>, the lines the experiment scripts
 print: <i>holds</i> when every criterion line of the experiment says it holds, <i>partly</i> otherwise, <i>FAILS</i>
-when one says so. Notes (<q>E7 note</q>) compare with the paper's text beyond the SPEC criterion.</p>
+when one says so. Notes (<q>E7 note</q>) compare with the paper's text beyond the acceptance criterion.</p>
 {''.join(section(e, report, criteria) for e in EXPERIMENTS)}
 {extra_html}
 {IMG_CHECK}

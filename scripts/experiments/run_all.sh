@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Run every experiment of SPEC.md (E1-E8) into OUT_DIR (default report/),
+# Run every experiment of docs/model-reference.md (E1-E8) into OUT_DIR (default report/),
 # keeping the criterion lines the scripts print in OUT_DIR/criteria.txt,
 # then write OUT_DIR/index.html. Needs scripts/build.sh to have run.
 # scripts/main.sh runs it on report/; tests/python/test_report.py on a

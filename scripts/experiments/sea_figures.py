@@ -1,7 +1,7 @@
 """E5-E7 and Fig. 8 of seed 002 (Zhao, Paine & Sentis, SEA impedance control)
 from the actuator-fmus analysis subcommands: each one writes a CSV into the
 report directory, this script plots it in the style of the paper's figure
-and prints whether the SPEC acceptance criterion holds, judged on the CSV.
+and prints whether the acceptance criterion (docs/model-reference.md) holds, judged on the CSV.
 
 usage: sea_figures.py <path to actuator-fmus> <report dir>
 """
@@ -18,8 +18,8 @@ import matplotlib.patches
 import matplotlib.pyplot as plt
 import numpy as np
 
-# Fig. 7 load scenarios [kg.m2]: the SEA's own joint inertia, the brief's
-# 0.05 kg.m2 and a heavy link; their I_j w lines cross K_q/w at 23, 12, 6 Hz.
+# Fig. 7 load scenarios [kg.m2]: the SEA's own joint inertia, a
+# 0.05 kg.m2 link and a heavy link; their I_j w lines cross K_q/w at 23, 12, 6 Hz.
 LOADS = [0.014, 0.05, 0.2]
 CASES = ["ideal", "filter", "delay", "filter_delay"]
 CASE_LABEL = {

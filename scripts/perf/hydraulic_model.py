@@ -1,4 +1,4 @@
-"""The HydraulicActuator equations (src/physics/hydraulic.rs, SPEC.md)
+"""The HydraulicActuator equations (src/physics/hydraulic.rs, docs/model-reference.md)
 written out in Python for scipy, with the parameters read from the FMU's
 modelDescription.xml, and an fmpy driver for the FMU itself. Used by
 work_precision.py and compare_masters.py."""

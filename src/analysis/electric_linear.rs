@@ -15,9 +15,10 @@
 //! Load motion compensation, H(11): the voltage
 //! V_vc = c (N R / K_i) (a J_m s + K_i K_w / R + B_m) w_l, with gain c
 //! (1 nominal, < 1 under-, > 1 over-compensated) and a = 1 when the
-//! acceleration term is included (a = 0: velocity term only, the SPEC
-//! default), adds c N^2 (a R J_m s + R B_m + K_i K_w) s theta_l to the motor
-//! equation. Worked through H(17) it replaces Psi by
+//! acceleration term is included (a = 0: velocity term only, the
+//! ElectricTorqueController default), adds
+//! c N^2 (a R J_m s + R B_m + K_i K_w) s theta_l to the motor equation.
+//! Worked through H(17) it replaces Psi by
 //! Psi - c K_te (a R J_m s + R B_m + K_i K_w) / (R J_m s + R B_m + K_i K_w):
 //!
 //! ```text
@@ -193,116 +194,5 @@ pub fn fig8_poles(p: &Parameters, comp: Compensation) -> Fig8Poles {
         poles,
         dominant,
         placement,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::analysis::tf::FreqResponse;
-    use crate::fmi2::instance::Simulation;
-    use crate::models::ElectricActuator;
-
-    fn defaults() -> Parameters {
-        Simulation::<ElectricActuator>::with_start_values().model.p
-    }
-
-    #[test]
-    fn h7_equals_the_h17_equations_solved_at_each_frequency() {
-        // Solve H(17) as a 2x2 linear system in (theta_m, theta_l) at s.
-        let p = defaults();
-        let g = torque_per_voltage(&p, Compensation::NONE);
-        let (n, kte) = (p.gear_ratio, p.transmission_stiffness);
-        for w in [0.3, 10.0, 250.0, 4000.0] {
-            let s = Complex::new(0.0, w);
-            let bm = p.motor_damping + p.torque_constant * p.back_emf_constant / p.resistance;
-            // [a11 a12; a21 a22] [th_m; th_l] = [K_i/R V; 0], V = 1
-            let a11 = s * s * p.motor_inertia + s * bm + kte / (n * n);
-            let a12 = Complex::new(-kte / n, 0.0);
-            let a21 = Complex::new(-kte / n, 0.0);
-            let a22 = s * s * p.load_inertia + s * p.load_damping + kte;
-            let det = a11 * a22 - a12 * a21;
-            let rhs = p.torque_constant / p.resistance;
-            let th_m = a22 * rhs / det;
-            let th_l = -a21 * rhs / det;
-            let t_l = (th_m / n - th_l) * kte;
-            assert!((g.eval(s) - t_l).norm() < 1e-10 * t_l.norm(), "w {w}");
-        }
-    }
-
-    #[test]
-    fn exact_compensation_cancels_the_load_pole() {
-        let p = defaults();
-        let full = denominator(&p, Compensation::EXACT);
-        assert!(full.eval_real(load_zero(&p)).abs() < 1e-9 * full.coeff(0).abs().max(1.0));
-        let reduced = torque_per_voltage(&p, Compensation::EXACT);
-        let cubic = Tf::new(
-            load(&p).scale(p.torque_constant * p.transmission_stiffness * p.gear_ratio),
-            full,
-        );
-        for w in [1.0, 100.0, 1000.0] {
-            let s = Complex::new(0.0, w);
-            assert!((reduced.eval(s) - cubic.eval(s)).norm() < 1e-9 * reduced.eval(s).norm());
-        }
-        // No load parameter left in the reduced form.
-        let mut q = p;
-        q.load_inertia = 7.0;
-        q.load_damping = 0.2;
-        assert_eq!(torque_per_voltage(&q, Compensation::EXACT), reduced);
-    }
-
-    #[test]
-    fn load_velocity_is_torque_over_the_load_impedance() {
-        let p = defaults();
-        let t = torque_per_voltage(&p, Compensation::NONE);
-        let w = load_velocity_per_voltage(&p, Compensation::NONE);
-        assert_eq!(t.den, w.den);
-        for x in [0.5, 50.0, 5000.0] {
-            let s = Complex::new(0.0, x);
-            let z = s * p.load_inertia + p.load_damping;
-            assert!((w.eval(s) * z - t.eval(s)).norm() < 1e-12 * t.eval(s).norm());
-        }
-    }
-
-    #[test]
-    fn compensation_gains_match_h11() {
-        let p = defaults();
-        let (kv, ka) = compensation_gains(&p);
-        // Defaults: N R / K_i = 1000; K_i K_w / R + B_m = 0.0101; J_m = 4e-5.
-        assert!((kv - 10.1).abs() < 1e-12 && (ka - 0.04).abs() < 1e-15);
-    }
-
-    #[test]
-    fn fig8_ordering_under_and_over() {
-        let p = defaults();
-        for c in [0.5, 0.8, 0.95] {
-            let f = fig8_poles(
-                &p,
-                Compensation {
-                    gain: c,
-                    acceleration: true,
-                },
-            );
-            assert_eq!(f.placement, Placement::BothLeft, "c = {c}: {:?}", f.poles);
-        }
-        for c in [1.05, 1.2, 1.5] {
-            let f = fig8_poles(
-                &p,
-                Compensation {
-                    gain: c,
-                    acceleration: true,
-                },
-            );
-            assert_eq!(
-                f.placement,
-                Placement::OneEachSide,
-                "c = {c}: {:?}",
-                f.poles
-            );
-        }
-        assert_eq!(
-            fig8_poles(&p, Compensation::EXACT).placement,
-            Placement::Cancelled
-        );
     }
 }

@@ -15,10 +15,10 @@
 //!   H(5), H(10), H(12)-H(16), with the spool in series
 //! * [`electric_linear`]: seed 000's voltage-to-torque dynamics H(7), the
 //!   compensated form H(11) and the open-loop poles of Fig. 8
-//! * [`sea_loop`]: the SEA under cascaded impedance + torque control of
-//!   seed 002 (Zhao, Paine & Sentis): the loops of Fig. 3, their margins
-//!   (Table I), closed loop S(14) and impedance S(19)-(23); the gains come
-//!   from [`crate::control`]
+//!
+//! The analysis stands on the plant physics only; the analysis of a
+//! designed controller's loop lives with its design in the control layer
+//! (the SEA loop of seed 002 in `control::sea_loop`).
 //!
 //! Delays are never replaced by Padé approximants: frequency-domain results
 //! evaluate `e^{-j w T}` exactly. Time responses are computed only for
@@ -29,7 +29,6 @@ pub mod freq;
 pub mod hydraulic_linear;
 pub mod poly;
 pub mod sampled;
-pub mod sea_loop;
 pub mod spring_mass;
 pub mod step;
 pub mod tf;

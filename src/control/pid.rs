@@ -1,7 +1,7 @@
 //! Discrete PID for a controller that runs once per communication step
-//! (SPEC "Conventions"): at the start of step k it reads the error e_k and
-//! the feedforward f_k, advances its state over the step h, and returns the
-//! output it holds until the next step:
+//! (docs/model-reference.md, "Conventions"): at the start of step k it reads
+//! the error e_k and the feedforward f_k, advances its state over the step
+//! h, and returns the output it holds until the next step:
 //!
 //! ```text
 //! I_{k+1} = I_k + K_i h e_k                                  (exact for e held over the step)

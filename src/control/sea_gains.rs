@@ -9,41 +9,14 @@
 //!   tau_des = K_q (q_des - q_j) - B_q s q_j                               S(13)
 //!   i_m = tau_des / beta + (K_t + B_t s) (tau_des - tau_k)              S(10,11)
 //! The gains put all four closed-loop poles at -w_n, S(15)-(17); the
-//! loops with filters and delays are analysed in `crate::analysis::sea_loop`.
+//! loops with filters and delays are analysed in [`super::sea_loop`]. The
+//! model is the plant's own [`sea::Parameters`] (its defaults
+//! [`sea::Parameters::UT_SEA`] are the SeaPlant defaults).
 
 use crate::analysis::poly::real_cubic_roots;
+use crate::physics::sea;
 use std::f64::consts::PI;
 use std::fmt;
-
-/// Physical SEA constants in joint coordinates (SPEC "SeaPlant" defaults).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct SeaModel {
-    /// Motor inertia I_m reflected to the joint [kg.m2].
-    pub motor_inertia: f64,
-    /// Motor damping b_m reflected to the joint [N.m.s/rad].
-    pub motor_damping: f64,
-    /// Spring stiffness k [N.m/rad].
-    pub spring_stiffness: f64,
-    /// Joint inertia I_j [kg.m2].
-    pub joint_inertia: f64,
-    /// Joint damping b_j [N.m.s/rad].
-    pub joint_damping: f64,
-    /// Current-to-torque gain beta = eta N k_tau [N.m/A].
-    pub current_gain: f64,
-}
-
-impl Default for SeaModel {
-    fn default() -> Self {
-        SeaModel {
-            motor_inertia: 0.2223,
-            motor_damping: 1.383,
-            spring_stiffness: 219.0,
-            joint_inertia: 0.0140,
-            joint_damping: 0.0959,
-            current_gain: 5.134,
-        }
-    }
-}
 
 /// The four feedback gains of Fig. 3.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -118,17 +91,19 @@ impl std::error::Error for GainError {}
 ///   E = 6 A w^2 - b_m b_j / k - I_m.
 /// Among its real roots the one with K_t, B_q, K_q > 0 is taken (if several
 /// qualify, the one with the largest P, i.e. the stiffest torque loop).
-pub fn critically_damped_gains(model: &SeaModel, f_n: f64) -> Result<Gains, GainError> {
+/// The start angles of `model` play no part.
+pub fn critically_damped_gains(model: &sea::Parameters, f_n: f64) -> Result<Gains, GainError> {
     if !(f_n.is_finite() && f_n > 0.0) {
         return Err(GainError::InvalidFrequency { f_n });
     }
-    let SeaModel {
+    let sea::Parameters {
         motor_inertia: im,
         motor_damping: bm,
         spring_stiffness: k,
         joint_inertia: ij,
         joint_damping: bj,
         current_gain: beta,
+        ..
     } = *model;
     let w = 2.0 * PI * f_n;
     let a = im * ij / k;
@@ -226,7 +201,7 @@ pub fn paper_row(f_n: f64) -> Option<&'static PrintedRow> {
 mod tests {
     use super::*;
     use crate::analysis::poly::Poly;
-    use crate::analysis::sea_loop::{LoopDynamics, SeaLoop};
+    use crate::control::sea_loop::{LoopDynamics, SeaLoop};
     use nalgebra::DMatrix;
 
     /// E5 tolerance: 1 % of the printed value or half a unit of its last
@@ -237,7 +212,7 @@ mod tests {
 
     #[test]
     fn e5_gains_match_table1() {
-        let model = SeaModel::default();
+        let model = sea::Parameters::UT_SEA;
         let table1 = &PAPER_TABLE1[..5];
         assert_eq!(
             table1.iter().map(|r| r.f_n).collect::<Vec<_>>(),
@@ -274,7 +249,7 @@ mod tests {
         // Fig. 6: K_q = 293.6, B_q = 2.49, K_t = 11.71, B_t = 0.146.
         let p = paper_row(30.0).unwrap();
         assert_eq!((p.k_q, p.b_q, p.k_t, p.b_t), (293.6, 2.49, 11.71, 0.146));
-        let g = critically_damped_gains(&SeaModel::default(), 30.0).unwrap();
+        let g = critically_damped_gains(&sea::Parameters::UT_SEA, 30.0).unwrap();
         assert!((g.k_q - p.k_q).abs() <= tol(p.k_q, 1));
         assert!((g.b_q - p.b_q).abs() <= tol(p.b_q, 2));
         assert!((g.k_t - p.k_t).abs() <= tol(p.k_t, 2));
@@ -285,7 +260,7 @@ mod tests {
     fn block_diagram_polynomial_is_critically_damped() {
         // Denominator of the delay- and filter-free S(14), expanded by
         // polynomial products from Fig. 3, equals I_m I_j / k (s + w_n)^4.
-        let model = SeaModel::default();
+        let model = sea::Parameters::UT_SEA;
         let a = model.motor_inertia * model.joint_inertia / model.spring_stiffness;
         for f in [10.0, 12.0, 14.0, 16.0, 18.0, 20.0, 30.0, 100.0] {
             let g = critically_damped_gains(&model, f).unwrap();
@@ -303,7 +278,7 @@ mod tests {
     }
 
     /// Closed-loop A of the plant ODEs with the ideal control law, states (q_m, q_m', q_j, q_j').
-    fn ode_state_matrix(m: &SeaModel, g: &Gains) -> DMatrix<f64> {
+    fn ode_state_matrix(m: &sea::Parameters, g: &Gains) -> DMatrix<f64> {
         let deriv = |x: [f64; 4]| -> [f64; 4] {
             let [qm, vm, qj, vj] = x;
             let tau_k = m.spring_stiffness * (qm - qj);
@@ -329,9 +304,10 @@ mod tests {
 
     #[test]
     fn plant_odes_have_quadruple_pole_at_minus_wn() {
-        // Independent of the block diagram: det(sI - A) of the SPEC's ODEs
-        // under the control law equals (s + w_n)^4 at sample points.
-        let model = SeaModel::default();
+        // Independent of the block diagram: det(sI - A) of the SeaPlant ODEs
+        // of docs/model-reference.md under the control law equals
+        // (s + w_n)^4 at sample points.
+        let model = sea::Parameters::UT_SEA;
         for f in [12.0, 20.0, 30.0] {
             let g = critically_damped_gains(&model, f).unwrap();
             let a = ode_state_matrix(&model, &g);
@@ -348,7 +324,7 @@ mod tests {
     }
 
     /// Newton's method on S(17) exactly as printed, unknowns (K_q, B_q, K_t, B_t).
-    fn newton_s17(m: &SeaModel, f_n: f64, start: [f64; 4]) -> Option<[f64; 4]> {
+    fn newton_s17(m: &sea::Parameters, f_n: f64, start: [f64; 4]) -> Option<[f64; 4]> {
         let (im, bm, k, ij, bj, be) = (
             m.motor_inertia,
             m.motor_damping,
@@ -399,7 +375,7 @@ mod tests {
     }
 
     fn newton_solutions(f_n: f64) -> Vec<[f64; 4]> {
-        let model = SeaModel::default();
+        let model = sea::Parameters::UT_SEA;
         let mut sols: Vec<[f64; 4]> = Vec::new();
         for kq in [1.0, 30.0, 300.0, -30.0] {
             for bq in [-10.0, -0.5, 0.5, 5.0] {
@@ -420,7 +396,7 @@ mod tests {
         // The paper used fsolve; Newton from many starts must find the
         // closed-form solution as the only all-positive one.
         for f in [12.0, 20.0] {
-            let g = critically_damped_gains(&SeaModel::default(), f).unwrap();
+            let g = critically_damped_gains(&sea::Parameters::UT_SEA, f).unwrap();
             let positive: Vec<_> = newton_solutions(f)
                 .into_iter()
                 .filter(|x| x.iter().all(|v| *v > 0.0))
@@ -437,7 +413,7 @@ mod tests {
     fn no_positive_gains_below_about_9_44_hz() {
         // Below ~9.4448 Hz the only candidate root needs B_q < 0; Newton on
         // the printed equations confirms every solution has a gain <= 0.
-        let model = SeaModel::default();
+        let model = sea::Parameters::UT_SEA;
         for f in [9.0, 5.0, 1.0] {
             let sols = newton_solutions(f);
             assert!(!sols.is_empty());
@@ -464,7 +440,7 @@ mod tests {
     #[test]
     fn gain_scale_keeps_cascaded_products() {
         // S(18): K_ta K_qa = K_tn K_qn and B_ta B_qa = B_tn B_qn.
-        let g = critically_damped_gains(&SeaModel::default(), 14.0).unwrap();
+        let g = critically_damped_gains(&sea::Parameters::UT_SEA, 14.0).unwrap();
         let a = g.scaled(2.5);
         assert!((a.k_t - 2.5 * g.k_t).abs() < 1e-12 && (a.b_q - g.b_q / 2.5).abs() < 1e-12);
         assert!((a.k_t * a.k_q - g.k_t * g.k_q).abs() < 1e-9);

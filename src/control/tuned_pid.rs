@@ -61,33 +61,4 @@ impl TunedPid {
     pub fn update(&mut self, error: f64, compensation: f64, h: f64) -> f64 {
         self.pid.update(error, compensation, h)
     }
-
-    pub fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
-        if !(self.sample_period > 0.0 && self.sample_period <= 0.1) {
-            return Err((
-                "sample_period",
-                self.sample_period,
-                "must lie in (0, 0.1] s",
-            ));
-        }
-        if !(self.compensation_gain.is_finite() && (0.0..=10.0).contains(&self.compensation_gain)) {
-            return Err((
-                "compensation_gain",
-                self.compensation_gain,
-                "must lie in [0, 10]",
-            ));
-        }
-        let g = self.manual;
-        for (name, v) in [
-            ("proportional_gain", g.kp),
-            ("integral_gain", g.ki),
-            ("derivative_gain", g.kd),
-            ("derivative_filter_time", g.tf),
-        ] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err((name, v, "must not be negative"));
-            }
-        }
-        Ok(())
-    }
 }

@@ -123,10 +123,10 @@ impl FmuModel for ElectricActuator {
         }
     }
 
+    /// Nothing to check: every parameter's range is declared with it (and
+    /// enforced on set), and there is no rule between parameters.
     fn validate(&self) -> Result<(), ModelError> {
-        self.p
-            .validate()
-            .map_err(|(name, value, why)| ModelError::parameter(name, value, why))
+        Ok(())
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {

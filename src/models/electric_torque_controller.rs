@@ -70,7 +70,7 @@ static VARIABLES: LazyLock<Vec<Variable<C>>> = LazyLock::new(|| {
         .describe("Add the J_m a_l term of H(11), a_l from a filtered derivative of velocity_measured (seed 000: negligible)"),
         real_var!(C, "acceleration_filter_frequency", 311, HERTZ, acceleration_filter_frequency)
             .parameter(100.0)
-            .non_negative()
+            .positive()
             .describe("Corner of the low-pass filter on the derivative of velocity_measured"),
     ];
     v.extend(crate::electric_parameters!(C, p));
@@ -128,19 +128,11 @@ impl FmuModel for ElectricTorqueController {
         }
     }
 
+    /// Nothing to check: every parameter's range (the drive model's,
+    /// the PID settings', acceleration_filter_frequency > 0) is declared
+    /// with it and enforced on set, and there is no rule between parameters.
     fn validate(&self) -> Result<(), ModelError> {
-        let f = self.acceleration_filter_frequency;
-        if !(f > 0.0 && f.is_finite()) {
-            return Err(ModelError::parameter(
-                "acceleration_filter_frequency",
-                f,
-                "must be positive",
-            ));
-        }
-        self.p
-            .validate()
-            .and_then(|()| self.c.validate())
-            .map_err(|(name, value, why)| ModelError::parameter(name, value, why))
+        Ok(())
     }
 
     fn set_start_time(&mut self, time: f64) {

@@ -2,10 +2,10 @@
 //! `actuator-fmus model-description` from the declarations; do not edit
 //! (`actuator-fmus model-description --check` fails when it is stale).
 
-pub const ELECTRIC_ACTUATOR: &str = "{81781259-d416-58bc-95d2-dc9657980ae2}";
-pub const ELECTRIC_TORQUE_CONTROLLER: &str = "{e9246491-3095-5eda-9942-4cd3ceb3f244}";
-pub const HYDRAULIC_ACTUATOR: &str = "{6ab4ed5d-8c52-5236-ac12-f2eeb01936f0}";
-pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{c9673c01-5214-5c08-8e9d-5d9aadca3f23}";
-pub const REFERENCE_SIGNAL: &str = "{45adeb3c-e5f2-5c11-937f-23082c4efa89}";
-pub const SEA_IMPEDANCE_CONTROLLER: &str = "{2f98fd43-f41b-5245-8326-9a478ad787c6}";
-pub const SEA_PLANT: &str = "{d17f30ec-c013-5781-8bb6-d0a4556dc6f0}";
+pub const ELECTRIC_ACTUATOR: &str = "{066be560-de5d-5ca0-9741-91597decd5e3}";
+pub const ELECTRIC_TORQUE_CONTROLLER: &str = "{e9da0de3-0e90-5c5e-b656-aa1e94c683fd}";
+pub const HYDRAULIC_ACTUATOR: &str = "{fa552dd8-8967-5350-956b-5b669e0041a2}";
+pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{50844237-12ff-5c6f-955e-9a7709e27353}";
+pub const REFERENCE_SIGNAL: &str = "{edf25aa4-1440-589a-a25e-1fde335da4c2}";
+pub const SEA_IMPEDANCE_CONTROLLER: &str = "{f2e38a69-b26f-5f42-a9d2-cae0fbe79dab}";
+pub const SEA_PLANT: &str = "{69f3d05c-4f00-5d36-933a-b800e303f8a5}";

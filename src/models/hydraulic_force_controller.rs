@@ -122,10 +122,11 @@ impl FmuModel for HydraulicForceController {
         }
     }
 
+    /// The cylinder model's rules between parameters; every range is
+    /// declared with its parameter and enforced on set.
     fn validate(&self) -> Result<(), ModelError> {
         self.p
             .validate()
-            .and_then(|()| self.c.validate())
             .map_err(|(name, value, why)| ModelError::parameter(name, value, why))
     }
 

@@ -20,6 +20,7 @@ pub mod hydraulic_force_controller;
 pub mod plant_parameters;
 pub mod reference_signal;
 pub mod sea_impedance_controller;
+pub mod sea_parameters;
 pub mod sea_plant;
 
 pub use electric_actuator::ElectricActuator;
@@ -99,7 +100,7 @@ pub fn visit_fmu_at(index: usize, visitor: &mut impl FmuVisitor) {
 /// `each_fmu!(check)`.
 #[macro_export]
 macro_rules! each_fmu {
-    ($f:path) => {{
+    ($f:ident) => {{
         struct Each;
         impl $crate::models::FmuVisitor for Each {
             fn visit<M: $crate::fmi2::FmuModel>(&mut self) {

@@ -102,12 +102,12 @@ static VARIABLES: &[Variable<R>] = &[
         .describe("Chirp frequency at start_time + duration"),
     real_var!(R, "duration", 106, SECOND, p.duration)
         .parameter(1.0)
-        .non_negative()
+        .positive()
         .describe("Ramp rise time; chirp sweep time; must be positive"),
     real_var!(R, "pulse_width", 107, SECOND, p.pulse_width)
         .parameter(1e-3)
         .display("ms")
-        .non_negative()
+        .positive()
         .describe("Impulse width; the area is exact when it is a whole number of communication steps"),
 ];
 
@@ -148,6 +148,10 @@ impl FmuModel for ReferenceSignal {
     }
 
     fn validate(&self) -> Result<(), ModelError> {
+        // fmi2SetInteger refuses a value that is not an item of the
+        // enumeration; fmi2DeSerializeFMUstate checks only Reals against
+        // their declarations, so a forged state's shape is caught here.
+        // The Real parameters' ranges are declared and enforced on set.
         if Shape::from_code(self.shape).is_none() {
             return Err(ModelError::parameter(
                 "shape",
@@ -155,9 +159,7 @@ impl FmuModel for ReferenceSignal {
                 "must be 1 (step) to 5 (impulse)",
             ));
         }
-        self.p
-            .validate()
-            .map_err(|(name, value, why)| ModelError::parameter(name, value, why))
+        Ok(())
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {

@@ -1,14 +1,17 @@
 //! The SeaImpedanceController FMU: declaration of its variables, gain
 //! selection at initialisation, and one controller sample per doStep.
 
+use std::sync::LazyLock;
+
 use serde::{Deserialize, Serialize};
 
-use crate::analysis::sea_loop::{LoopDynamics, SeaLoop};
-use crate::control::sea_gains::{critically_damped_gains, Gains, SeaModel};
+use crate::control::sea_gains::{critically_damped_gains, Gains};
 use crate::control::sea_impedance::{Command, ImpedanceController, LoopTiming};
+use crate::control::sea_loop::{LoopDynamics, SeaLoop};
 use crate::fmi2::{
     DefaultExperiment, Documentation, Enumeration, FmuModel, ModelError, Provenance, Variable,
 };
+use crate::physics::sea;
 use crate::units::*;
 use crate::{real_out, real_var};
 
@@ -45,7 +48,8 @@ pub struct SeaImpedanceController {
     pub gain_mode: i32,
     pub manual: Gains,
     pub timing: LoopTiming,
-    pub model: SeaModel,
+    /// The controller's model of the SEA (its start angles are not used).
+    pub model: sea::Parameters,
     pub u: Inputs,
     /// Gains in use after initialisation.
     pub gains: Gains,
@@ -57,249 +61,199 @@ pub struct SeaImpedanceController {
 
 type C = SeaImpedanceController;
 
-static VARIABLES: &[Variable<C>] = &[
-    // Inputs
-    real_var!(
-        C,
-        "joint_angle_reference",
-        0,
-        RADIAN,
-        u.joint_angle_reference
-    )
-    .input(0.0)
-    .display("deg")
-    .describe("Desired joint angle q_des"),
-    real_var!(C, "joint_angle_measured", 1, RADIAN, u.joint_angle_measured)
+static VARIABLES: LazyLock<Vec<Variable<C>>> = LazyLock::new(|| {
+    let mut v = vec![
+        // Inputs
+        real_var!(
+            C,
+            "joint_angle_reference",
+            0,
+            RADIAN,
+            u.joint_angle_reference
+        )
         .input(0.0)
         .display("deg")
-        .describe("Measured joint angle q_j"),
-    real_var!(
-        C,
-        "spring_torque_measured",
-        2,
-        NEWTON_METRE,
-        u.spring_torque_measured
-    )
-    .input(0.0)
-    .describe("Measured spring torque tau_k"),
-    // Outputs
-    real_out!(C, "motor_current", 10, AMPERE, |m: &C| m.out.motor_current)
+        .describe("Desired joint angle q_des"),
+        real_var!(C, "joint_angle_measured", 1, RADIAN, u.joint_angle_measured)
+            .input(0.0)
+            .display("deg")
+            .describe("Measured joint angle q_j"),
+        real_var!(
+            C,
+            "spring_torque_measured",
+            2,
+            NEWTON_METRE,
+            u.spring_torque_measured
+        )
+        .input(0.0)
+        .describe("Measured spring torque tau_k"),
+        // Outputs
+        real_out!(C, "motor_current", 10, AMPERE, |m: &C| m.out.motor_current)
+            .discrete_output()
+            .describe("Motor current command i_m, held over the communication step"),
+        real_out!(C, "torque_command", 11, NEWTON_METRE, |m: &C| m
+            .out
+            .torque_command)
         .discrete_output()
-        .describe("Motor current command i_m, held over the communication step"),
-    real_out!(C, "torque_command", 11, NEWTON_METRE, |m: &C| m
-        .out
-        .torque_command)
-    .discrete_output()
-    .describe("Desired torque tau_des of the impedance loop, S(13)"),
-    // Gain selection
-    real_var!(C, "natural_frequency", 100, HERTZ, natural_frequency)
-        .parameter(14.0)
+        .describe("Desired torque tau_des of the impedance loop, S(13)"),
+        // Gain selection
+        real_var!(C, "natural_frequency", 100, HERTZ, natural_frequency)
+            .parameter(14.0)
+            .positive()
+            .describe("Natural frequency f_n of the critically damped closed loop, S(16)"),
+        real_var!(C, "gain_scale", 101, ONE, gain_scale)
+            .parameter(1.0)
+            .positive()
+            .describe(
+                "Gain scale GS of S(18): torque gains times GS, impedance gains divided by GS",
+            ),
+        Variable::<C>::integer(
+            "gain_mode",
+            102,
+            |m: &C| m.gain_mode,
+            Some(|m: &mut C, v: i32| m.gain_mode = v),
+        )
+        .parameter_int(CRITICALLY_DAMPED)
+        .enumeration(&GAIN_MODE)
+        .describe("How the gains are chosen: critically damped from natural_frequency, or manual"),
+        real_var!(
+            C,
+            "stiffness_gain",
+            103,
+            NEWTON_METRE_PER_RADIAN,
+            manual.k_q
+        )
+        .parameter(83.0)
         .non_negative()
-        .describe("Natural frequency f_n of the critically damped closed loop, S(16)"),
-    real_var!(C, "gain_scale", 101, ONE, gain_scale)
-        .parameter(1.0)
+        .describe("Manual virtual stiffness K_q (gain_mode = manual)"),
+        real_var!(
+            C,
+            "damping_gain",
+            104,
+            NEWTON_METRE_SECOND_PER_RADIAN,
+            manual.b_q
+        )
+        .parameter(0.76)
         .non_negative()
-        .describe("Gain scale GS of S(18): torque gains times GS, impedance gains divided by GS"),
-    crate::fmi2::Variable::<C>::integer(
-        "gain_mode",
-        102,
-        |m: &C| m.gain_mode,
-        Some(|m: &mut C, v: i32| m.gain_mode = v),
-    )
-    .parameter_int(CRITICALLY_DAMPED)
-    .enumeration(&GAIN_MODE)
-    .describe("How the gains are chosen: critically damped from natural_frequency, or manual"),
-    real_var!(
-        C,
-        "stiffness_gain",
-        103,
-        NEWTON_METRE_PER_RADIAN,
-        manual.k_q
-    )
-    .parameter(83.0)
-    .non_negative()
-    .describe("Manual virtual stiffness K_q (gain_mode = manual)"),
-    real_var!(
-        C,
-        "damping_gain",
-        104,
-        NEWTON_METRE_SECOND_PER_RADIAN,
-        manual.b_q
-    )
-    .parameter(0.76)
-    .non_negative()
-    .describe("Manual virtual damping B_q (gain_mode = manual)"),
-    real_var!(C, "torque_gain", 105, AMPERE_PER_NEWTON_METRE, manual.k_t)
-        .parameter(1.80)
+        .describe("Manual virtual damping B_q (gain_mode = manual)"),
+        real_var!(C, "torque_gain", 105, AMPERE_PER_NEWTON_METRE, manual.k_t)
+            .parameter(1.80)
+            .non_negative()
+            .describe("Manual torque-loop proportional gain K_t (gain_mode = manual)"),
+        real_var!(
+            C,
+            "torque_derivative_gain",
+            106,
+            AMPERE_SECOND_PER_NEWTON_METRE,
+            manual.b_t
+        )
+        .parameter(0.067)
         .non_negative()
-        .describe("Manual torque-loop proportional gain K_t (gain_mode = manual)"),
-    real_var!(
-        C,
-        "torque_derivative_gain",
-        106,
-        AMPERE_SECOND_PER_NEWTON_METRE,
-        manual.b_t
-    )
-    .parameter(0.067)
-    .non_negative()
-    .describe("Manual torque-loop derivative gain B_t (gain_mode = manual)"),
-    // Filters and delays
-    real_var!(
-        C,
-        "velocity_filter_frequency",
-        110,
-        HERTZ,
-        timing.velocity_filter_frequency
-    )
-    .parameter(50.0)
-    .non_negative()
-    .describe("Corner f_qd of the joint-velocity low-pass filter Q_qd"),
-    real_var!(
-        C,
-        "torque_derivative_filter_frequency",
-        111,
-        HERTZ,
-        timing.torque_derivative_filter_frequency
-    )
-    .parameter(100.0)
-    .non_negative()
-    .describe("Corner f_td of the torque-error-derivative low-pass filter Q_td"),
-    real_var!(
-        C,
-        "torque_feedback_delay",
-        112,
-        SECOND,
-        timing.torque_feedback_delay
-    )
-    .parameter(0.5e-3)
-    .display("ms")
-    .range(0.0, 1.0)
-    .describe("Delay T_t of the spring-torque feedback"),
-    real_var!(
-        C,
-        "stiffness_feedback_delay",
-        113,
-        SECOND,
-        timing.stiffness_feedback_delay
-    )
-    .parameter(0.5e-3)
-    .display("ms")
-    .range(0.0, 1.0)
-    .describe("Delay T_qs of the joint-angle feedback of the stiffness loop"),
-    real_var!(
-        C,
-        "damping_feedback_delay",
-        114,
-        SECOND,
-        timing.damping_feedback_delay
-    )
-    .parameter(0.5e-3)
-    .display("ms")
-    .range(0.0, 1.0)
-    .describe("Delay T_qd of the joint-velocity feedback of the damping loop"),
-    // The controller's SEA model (same names and defaults as SeaPlant)
-    real_var!(
-        C,
-        "motor_inertia",
-        120,
-        KILOGRAM_SQUARE_METRE,
-        model.motor_inertia
-    )
-    .parameter(0.2223)
-    .non_negative()
-    .describe("Model: motor inertia I_m in joint coordinates"),
-    real_var!(
-        C,
-        "motor_damping",
-        121,
-        NEWTON_METRE_SECOND_PER_RADIAN,
-        model.motor_damping
-    )
-    .parameter(1.383)
-    .non_negative()
-    .describe("Model: motor damping b_m in joint coordinates"),
-    real_var!(
-        C,
-        "spring_stiffness",
-        122,
-        NEWTON_METRE_PER_RADIAN,
-        model.spring_stiffness
-    )
-    .parameter(219.0)
-    .non_negative()
-    .describe("Model: spring stiffness k"),
-    real_var!(
-        C,
-        "joint_inertia",
-        123,
-        KILOGRAM_SQUARE_METRE,
-        model.joint_inertia
-    )
-    .parameter(0.0140)
-    .non_negative()
-    .describe("Model: joint inertia I_j"),
-    real_var!(
-        C,
-        "joint_damping",
-        124,
-        NEWTON_METRE_SECOND_PER_RADIAN,
-        model.joint_damping
-    )
-    .parameter(0.0959)
-    .non_negative()
-    .describe("Model: joint damping b_j"),
-    real_var!(
-        C,
-        "current_gain",
-        125,
-        NEWTON_METRE_PER_AMPERE,
-        model.current_gain
-    )
-    .parameter(5.134)
-    .non_negative()
-    .describe("Model: current-to-torque gain beta = eta N k_tau"),
-    // Gains used
-    real_out!(
-        C,
-        "stiffness_gain_used",
-        200,
-        NEWTON_METRE_PER_RADIAN,
-        |m: &C| m.gains.k_q
-    )
-    .calculated()
-    .describe("K_q in use"),
-    real_out!(
-        C,
-        "damping_gain_used",
-        201,
-        NEWTON_METRE_SECOND_PER_RADIAN,
-        |m: &C| m.gains.b_q
-    )
-    .calculated()
-    .describe("B_q in use"),
-    real_out!(
-        C,
-        "torque_gain_used",
-        202,
-        AMPERE_PER_NEWTON_METRE,
-        |m: &C| m.gains.k_t
-    )
-    .calculated()
-    .describe("K_t in use"),
-    real_out!(
-        C,
-        "torque_derivative_gain_used",
-        203,
-        AMPERE_SECOND_PER_NEWTON_METRE,
-        |m: &C| m.gains.b_t
-    )
-    .calculated()
-    .describe("B_t in use"),
-    real_out!(C, "phase_margin", 204, RADIAN, |m: &C| m.phase_margin)
+        .describe("Manual torque-loop derivative gain B_t (gain_mode = manual)"),
+        // Filters and delays
+        real_var!(
+            C,
+            "velocity_filter_frequency",
+            110,
+            HERTZ,
+            timing.velocity_filter_frequency
+        )
+        .parameter(50.0)
+        .positive()
+        .describe("Corner f_qd of the joint-velocity low-pass filter Q_qd"),
+        real_var!(
+            C,
+            "torque_derivative_filter_frequency",
+            111,
+            HERTZ,
+            timing.torque_derivative_filter_frequency
+        )
+        .parameter(100.0)
+        .positive()
+        .describe("Corner f_td of the torque-error-derivative low-pass filter Q_td"),
+        real_var!(
+            C,
+            "torque_feedback_delay",
+            112,
+            SECOND,
+            timing.torque_feedback_delay
+        )
+        .parameter(0.5e-3)
+        .display("ms")
+        .range(0.0, 1.0)
+        .describe("Delay T_t of the spring-torque feedback"),
+        real_var!(
+            C,
+            "stiffness_feedback_delay",
+            113,
+            SECOND,
+            timing.stiffness_feedback_delay
+        )
+        .parameter(0.5e-3)
+        .display("ms")
+        .range(0.0, 1.0)
+        .describe("Delay T_qs of the joint-angle feedback of the stiffness loop"),
+        real_var!(
+            C,
+            "damping_feedback_delay",
+            114,
+            SECOND,
+            timing.damping_feedback_delay
+        )
+        .parameter(0.5e-3)
+        .display("ms")
+        .range(0.0, 1.0)
+        .describe("Delay T_qd of the joint-velocity feedback of the damping loop"),
+    ];
+    // The controller's SEA model: SeaPlant's declarations (sea_parameters.rs)
+    v.extend(crate::sea_parameters!(C, 120, model));
+    v.extend([
+        // Gains used
+        real_out!(
+            C,
+            "stiffness_gain_used",
+            200,
+            NEWTON_METRE_PER_RADIAN,
+            |m: &C| m.gains.k_q
+        )
         .calculated()
-        .display("deg")
-        .describe("Outer-loop phase margin on the controller's model, with its filters and delays"),
-];
+        .describe("K_q in use"),
+        real_out!(
+            C,
+            "damping_gain_used",
+            201,
+            NEWTON_METRE_SECOND_PER_RADIAN,
+            |m: &C| m.gains.b_q
+        )
+        .calculated()
+        .describe("B_q in use"),
+        real_out!(
+            C,
+            "torque_gain_used",
+            202,
+            AMPERE_PER_NEWTON_METRE,
+            |m: &C| m.gains.k_t
+        )
+        .calculated()
+        .describe("K_t in use"),
+        real_out!(
+            C,
+            "torque_derivative_gain_used",
+            203,
+            AMPERE_SECOND_PER_NEWTON_METRE,
+            |m: &C| m.gains.b_t
+        )
+        .calculated()
+        .describe("B_t in use"),
+        real_out!(C, "phase_margin", 204, RADIAN, |m: &C| m.phase_margin)
+            .calculated()
+            .display("deg")
+            .describe(
+                "Outer-loop phase margin on the controller's model, with its filters and delays",
+            ),
+    ]);
+    v
+});
 
 impl SeaImpedanceController {
     fn dynamics(&self) -> LoopDynamics {
@@ -317,9 +271,23 @@ impl SeaImpedanceController {
         if self.gain_mode == MANUAL {
             return Ok(self.manual);
         }
-        critically_damped_gains(&self.model, self.natural_frequency)
+        let m = &self.model;
+        critically_damped_gains(m, self.natural_frequency)
             .map(|g| g.scaled(self.gain_scale))
-            .map_err(|e| ModelError::new(format!("parameter natural_frequency: {e}")))
+            .map_err(|e| {
+                // A rule between f_n and the model: name both.
+                ModelError::new(format!(
+                    "parameter natural_frequency: {e}, for the model motor_inertia = {}, \
+                     motor_damping = {}, spring_stiffness = {}, joint_inertia = {}, \
+                     joint_damping = {}, current_gain = {}",
+                    m.motor_inertia,
+                    m.motor_damping,
+                    m.spring_stiffness,
+                    m.joint_inertia,
+                    m.joint_damping,
+                    m.current_gain
+                ))
+            })
     }
 }
 
@@ -337,7 +305,7 @@ impl FmuModel for SeaImpedanceController {
     };
 
     fn variables() -> &'static [Variable<Self>] {
-        VARIABLES
+        &VARIABLES
     }
 
     fn documentation() -> Documentation {
@@ -350,59 +318,12 @@ impl FmuModel for SeaImpedanceController {
         }
     }
 
+    /// Every parameter's range is declared (and so enforced at
+    /// fmi2SetReal / fmi2SetInteger); what is left is the rule between
+    /// natural_frequency and the model: critically damped gains that are
+    /// all positive must exist.
     fn validate(&self) -> Result<(), ModelError> {
-        let positive = [
-            ("natural_frequency", self.natural_frequency),
-            ("gain_scale", self.gain_scale),
-            (
-                "velocity_filter_frequency",
-                self.timing.velocity_filter_frequency,
-            ),
-            (
-                "torque_derivative_filter_frequency",
-                self.timing.torque_derivative_filter_frequency,
-            ),
-            ("motor_inertia", self.model.motor_inertia),
-            ("spring_stiffness", self.model.spring_stiffness),
-            ("joint_inertia", self.model.joint_inertia),
-            ("current_gain", self.model.current_gain),
-        ];
-        for (name, v) in positive {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(ModelError::parameter(name, v, "must be positive"));
-            }
-        }
-        let non_negative = [
-            ("motor_damping", self.model.motor_damping),
-            ("joint_damping", self.model.joint_damping),
-            ("stiffness_gain", self.manual.k_q),
-            ("damping_gain", self.manual.b_q),
-            ("torque_gain", self.manual.k_t),
-            ("torque_derivative_gain", self.manual.b_t),
-        ];
-        for (name, v) in non_negative {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err(ModelError::parameter(name, v, "must not be negative"));
-            }
-        }
-        let t = self.timing;
-        for (name, v) in [
-            ("torque_feedback_delay", t.torque_feedback_delay),
-            ("stiffness_feedback_delay", t.stiffness_feedback_delay),
-            ("damping_feedback_delay", t.damping_feedback_delay),
-        ] {
-            if !(0.0..=1.0).contains(&v) {
-                return Err(ModelError::parameter(name, v, "must lie in [0, 1] s"));
-            }
-        }
-        if self.gain_mode != CRITICALLY_DAMPED && self.gain_mode != MANUAL {
-            return Err(ModelError::parameter(
-                "gain_mode",
-                self.gain_mode as f64,
-                "must be 1 or 2",
-            ));
-        }
-        Ok(())
+        self.chosen_gains().map(|_| ())
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {

@@ -1,6 +1,8 @@
 //! The SeaPlant FMU: declaration of its variables and the exact
 //! zero-order-hold step of `physics::sea` over one communication step.
 
+use std::sync::LazyLock;
+
 use serde::{Deserialize, Serialize};
 
 use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Provenance, Variable};
@@ -22,70 +24,57 @@ pub struct SeaPlant {
 
 type S = SeaPlant;
 
-static VARIABLES: &[Variable<S>] = &[
-    // Inputs
-    real_var!(S, "motor_current", 0, AMPERE, u.motor_current)
-        .input(0.0)
-        .describe("Motor current i_m; the motor torque in joint coordinates is beta i_m"),
-    real_var!(S, "external_torque", 1, NEWTON_METRE, u.external_torque)
-        .input(0.0)
-        .describe("External torque tau_ext on the joint, positive accelerates q_j positively"),
-    // Outputs
-    real_out!(S, "spring_torque", 10, NEWTON_METRE, |m: &S| m.p.spring_torque(&m.s))
+static VARIABLES: LazyLock<Vec<Variable<S>>> = LazyLock::new(|| {
+    let mut v = vec![
+        // Inputs
+        real_var!(S, "motor_current", 0, AMPERE, u.motor_current)
+            .input(0.0)
+            .describe("Motor current i_m; the motor torque in joint coordinates is beta i_m"),
+        real_var!(S, "external_torque", 1, NEWTON_METRE, u.external_torque)
+            .input(0.0)
+            .describe("External torque tau_ext on the joint, positive accelerates q_j positively"),
+        // Outputs
+        real_out!(S, "spring_torque", 10, NEWTON_METRE, |m: &S| m
+            .p
+            .spring_torque(&m.s))
         .output()
         .describe("Spring torque tau_k = k (q_m - q_j), seed 002 S(1); the torque sensor reading"),
-    real_out!(S, "joint_angle", 11, RADIAN, |m: &S| m.s[sea::JOINT_ANGLE])
+        real_out!(S, "joint_angle", 11, RADIAN, |m: &S| m.s[sea::JOINT_ANGLE])
+            .output()
+            .display("deg")
+            .describe("Joint (load-side) angle q_j"),
+        real_out!(S, "joint_velocity", 12, RADIAN_PER_SECOND, |m: &S| m.s
+            [sea::JOINT_VELOCITY])
         .output()
-        .display("deg")
-        .describe("Joint (load-side) angle q_j"),
-    real_out!(S, "joint_velocity", 12, RADIAN_PER_SECOND, |m: &S| m.s
-        [sea::JOINT_VELOCITY])
-    .output()
-    .display("deg/s")
-    .describe("Joint (load-side) angular velocity q_j'"),
-    real_out!(S, "motor_angle", 13, RADIAN, |m: &S| m.s[sea::MOTOR_ANGLE])
+        .display("deg/s")
+        .describe("Joint (load-side) angular velocity q_j'"),
+        real_out!(S, "motor_angle", 13, RADIAN, |m: &S| m.s[sea::MOTOR_ANGLE])
+            .output()
+            .display("deg")
+            .describe(
+                "Motor angle q_m in joint coordinates (rotor angle divided by the gear ratio N)",
+            ),
+        real_out!(S, "motor_velocity", 14, RADIAN_PER_SECOND, |m: &S| m.s
+            [sea::MOTOR_VELOCITY])
         .output()
-        .display("deg")
-        .describe("Motor angle q_m in joint coordinates (rotor angle divided by the gear ratio N)"),
-    real_out!(S, "motor_velocity", 14, RADIAN_PER_SECOND, |m: &S| m.s
-        [sea::MOTOR_VELOCITY])
-    .output()
-    .display("deg/s")
-    .describe("Motor angular velocity q_m' in joint coordinates"),
-    // Parameters
-    real_var!(S, "motor_inertia", 100, KILOGRAM_SQUARE_METRE, p.motor_inertia)
-        .parameter(0.2223)
-        .non_negative()
-        .describe("Motor and drivetrain inertia I_m reflected to the joint (times N^2); must be positive"),
-    real_var!(S, "motor_damping", 101, NEWTON_METRE_SECOND_PER_RADIAN, p.motor_damping)
-        .parameter(1.383)
-        .non_negative()
-        .describe("Viscous motor and drivetrain friction b_m reflected to the joint (times N^2)"),
-    real_var!(S, "spring_stiffness", 102, NEWTON_METRE_PER_RADIAN, p.spring_stiffness)
-        .parameter(219.0)
-        .non_negative()
-        .describe("Series spring stiffness k in joint coordinates; must be positive"),
-    real_var!(S, "joint_inertia", 103, KILOGRAM_SQUARE_METRE, p.joint_inertia)
-        .parameter(0.0140)
-        .non_negative()
-        .describe("Joint (load-side) inertia I_j; must be positive"),
-    real_var!(S, "joint_damping", 104, NEWTON_METRE_SECOND_PER_RADIAN, p.joint_damping)
-        .parameter(0.0959)
-        .non_negative()
-        .describe("Viscous joint friction b_j"),
-    real_var!(S, "current_gain", 105, NEWTON_METRE_PER_AMPERE, p.current_gain)
-        .parameter(5.134)
-        .non_negative()
-        .describe("Current-to-joint-torque gain beta = eta N k_tau, seed 002 S(8); must be positive"),
-    real_var!(S, "motor_angle_start", 106, RADIAN, p.motor_angle_start)
-        .parameter(0.0)
-        .display("deg")
-        .describe("Initial motor angle q_m(0); the motor starts at rest"),
-    real_var!(S, "joint_angle_start", 107, RADIAN, p.joint_angle_start)
-        .parameter(0.0)
-        .display("deg")
-        .describe("Initial joint angle q_j(0); the joint starts at rest, the spring at k (q_m(0) - q_j(0))"),
-];
+        .display("deg/s")
+        .describe("Motor angular velocity q_m' in joint coordinates"),
+    ];
+    // Parameters: the SEA model, declared with SeaImpedanceController's
+    // (sea_parameters.rs), then the start angles.
+    v.extend(crate::sea_parameters!(S, 100, p));
+    v.extend([
+        real_var!(S, "motor_angle_start", 106, RADIAN, p.motor_angle_start)
+            .parameter(Parameters::UT_SEA.motor_angle_start)
+            .display("deg")
+            .describe("Initial motor angle q_m(0); the motor starts at rest"),
+        real_var!(S, "joint_angle_start", 107, RADIAN, p.joint_angle_start)
+            .parameter(Parameters::UT_SEA.joint_angle_start)
+            .display("deg")
+            .describe("Initial joint angle q_j(0); the joint starts at rest, the spring at k (q_m(0) - q_j(0))"),
+    ]);
+    v
+});
 
 impl FmuModel for SeaPlant {
     const GUID: &str = super::guids::SEA_PLANT;
@@ -101,7 +90,7 @@ impl FmuModel for SeaPlant {
     };
 
     fn variables() -> &'static [Variable<Self>] {
-        VARIABLES
+        &VARIABLES
     }
 
     fn documentation() -> Documentation {
@@ -120,10 +109,10 @@ impl FmuModel for SeaPlant {
         }
     }
 
+    /// Every parameter's range is declared (and so enforced at
+    /// fmi2SetReal); no rule ties parameters together.
     fn validate(&self) -> Result<(), ModelError> {
-        self.p
-            .validate()
-            .map_err(|(name, value, why)| ModelError::parameter(name, value, why))
+        Ok(())
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {

@@ -14,7 +14,10 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Parameters, SI units; names as in SPEC.md.
+/// Parameters, SI units; names as in docs/model-reference.md. Each one's
+/// range (inertias, gear ratio, ... > 0; dampings and back-emf >= 0) is
+/// declared with its FMU variable (`models::plant_parameters`), where the
+/// runtime enforces it on every set; there is no rule between them.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Parameters {
     pub gear_ratio: f64,
@@ -97,33 +100,5 @@ impl Parameters {
             (self.torque_constant * i - self.motor_damping * w_m - t_l / n) / self.motor_inertia;
         let dw_l = (t_l - self.load_damping * w_l + u.external_torque) / self.load_inertia;
         [dt_l, dw_m, w_l, dw_l]
-    }
-
-    /// Physical range of every parameter, checked before initialisation.
-    pub fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
-        let positive = [
-            ("gear_ratio", self.gear_ratio),
-            ("transmission_stiffness", self.transmission_stiffness),
-            ("motor_inertia", self.motor_inertia),
-            ("torque_constant", self.torque_constant),
-            ("resistance", self.resistance),
-            ("voltage_limit", self.voltage_limit),
-            ("load_inertia", self.load_inertia),
-        ];
-        for (name, v) in positive {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err((name, v, "must be positive"));
-            }
-        }
-        for (name, v) in [
-            ("motor_damping", self.motor_damping),
-            ("back_emf_constant", self.back_emf_constant),
-            ("load_damping", self.load_damping),
-        ] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err((name, v, "must not be negative"));
-            }
-        }
-        Ok(())
     }
 }

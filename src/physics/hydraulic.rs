@@ -27,7 +27,7 @@ pub const STOP_STIFFNESS: f64 = 1e8;
 /// Damping ratio of the end-stop contact (so impacts do not ring).
 pub const STOP_DAMPING_RATIO: f64 = 0.7;
 
-/// Parameters, SI units; names as in SPEC.md.
+/// Parameters, SI units; names as in docs/model-reference.md.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Parameters {
     pub piston_diameter: f64,
@@ -196,34 +196,12 @@ impl Parameters {
         s[PRESSURE_B] = s[PRESSURE_B].max(CAVITATION_PRESSURE);
     }
 
-    /// Physical range of every parameter, checked before initialisation.
+    /// The rules between parameters, checked before initialisation. The
+    /// range of each parameter on its own (diameters, volumes, ... > 0,
+    /// dampings >= 0, tank pressure and start pressure >= -1 bar, start
+    /// position >= 0) is declared with its FMU variable, where the runtime
+    /// enforces it on every set (`models::plant_parameters`).
     pub fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
-        let positive = [
-            ("piston_diameter", self.piston_diameter),
-            ("rod_diameter", self.rod_diameter),
-            ("stroke", self.stroke),
-            ("dead_volume_a", self.dead_volume_a),
-            ("dead_volume_b", self.dead_volume_b),
-            ("bulk_modulus", self.bulk_modulus),
-            ("nominal_flow", self.nominal_flow),
-            ("nominal_pressure_drop", self.nominal_pressure_drop),
-            ("valve_natural_frequency", self.valve_natural_frequency),
-            ("valve_damping", self.valve_damping),
-            ("load_mass", self.load_mass),
-        ];
-        for (name, v) in positive {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err((name, v, "must be positive"));
-            }
-        }
-        for (name, v) in [
-            ("load_damping", self.load_damping),
-            ("load_stiffness", self.load_stiffness),
-        ] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err((name, v, "must not be negative"));
-            }
-        }
         if self.rod_diameter >= self.piston_diameter {
             return Err((
                 "rod_diameter",
@@ -231,33 +209,27 @@ impl Parameters {
                 "must be smaller than piston_diameter",
             ));
         }
-        if !(self.tank_pressure >= CAVITATION_PRESSURE && self.tank_pressure.is_finite()) {
-            return Err((
-                "tank_pressure",
-                self.tank_pressure,
-                "must be at least -1 bar",
-            ));
-        }
-        if !(self.supply_pressure > self.tank_pressure && self.supply_pressure.is_finite()) {
+        if self.supply_pressure <= self.tank_pressure {
             return Err((
                 "supply_pressure",
                 self.supply_pressure,
                 "must exceed tank_pressure",
             ));
         }
-        if !(0.0..=self.stroke).contains(&self.position_start) {
+        if self.position_start > self.stroke {
             return Err((
                 "position_start",
                 self.position_start,
-                "must lie within the stroke [0, stroke]",
+                "must not exceed stroke (it lies within [0, stroke])",
             ));
         }
+        // alpha < 1 whenever the rod is thinner than the piston: p_max = p_s.
         let p_max = self.supply_pressure / self.alpha().max(1.0);
-        if !(CAVITATION_PRESSURE..=p_max).contains(&self.pressure_b_start) {
+        if self.pressure_b_start > p_max {
             return Err((
                 "pressure_b_start",
                 self.pressure_b_start,
-                "must lie between -1 bar and supply_pressure",
+                "must not exceed supply_pressure",
             ));
         }
         Ok(())

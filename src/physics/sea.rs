@@ -16,17 +16,34 @@
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
-/// Parameters, SI units; names as in SPEC.md.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+/// Parameters, SI units; names as in docs/model-reference.md (SeaPlant).
+/// The same struct is the SEA model that the controller's gains are
+/// designed and analysed on; gain design ignores the two start angles.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Parameters {
+    /// Motor inertia I_m reflected to the joint (times N^2) [kg.m2].
     pub motor_inertia: f64,
+    /// Motor damping b_m reflected to the joint (times N^2) [N.m.s/rad].
     pub motor_damping: f64,
+    /// Spring stiffness k [N.m/rad].
     pub spring_stiffness: f64,
+    /// Joint inertia I_j [kg.m2].
     pub joint_inertia: f64,
+    /// Joint damping b_j [N.m.s/rad].
     pub joint_damping: f64,
+    /// Current-to-joint-torque gain beta = eta N k_tau [N.m/A].
     pub current_gain: f64,
+    /// Initial motor angle q_m(0) [rad].
     pub motor_angle_start: f64,
+    /// Initial joint angle q_j(0) [rad].
     pub joint_angle_start: f64,
+}
+
+impl Default for Parameters {
+    /// [`Parameters::UT_SEA`].
+    fn default() -> Self {
+        Self::UT_SEA
+    }
 }
 
 /// Inputs held over a communication step.
@@ -46,6 +63,20 @@ pub const JOINT_ANGLE: usize = 2;
 pub const JOINT_VELOCITY: usize = 3;
 
 impl Parameters {
+    /// The UT-SEA of seed 002, starting at rest at zero: the default of
+    /// SeaPlant and of SeaImpedanceController's model of it (their
+    /// declarations take their start values from here).
+    pub const UT_SEA: Parameters = Parameters {
+        motor_inertia: 0.2223,
+        motor_damping: 1.383,
+        spring_stiffness: 219.0,
+        joint_inertia: 0.0140,
+        joint_damping: 0.0959,
+        current_gain: 5.134,
+        motor_angle_start: 0.0,
+        joint_angle_start: 0.0,
+    };
+
     pub fn initial_state(&self) -> State {
         [self.motor_angle_start, 0.0, self.joint_angle_start, 0.0]
     }
@@ -109,37 +140,6 @@ impl Parameters {
             phi: e.fixed_view::<4, 4>(0, 0).into_owned(),
             gamma: e.fixed_view::<4, 2>(0, 4).into_owned(),
         }
-    }
-
-    /// Physical range of every parameter, checked before initialisation.
-    pub fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
-        for (name, v) in [
-            ("motor_inertia", self.motor_inertia),
-            ("spring_stiffness", self.spring_stiffness),
-            ("joint_inertia", self.joint_inertia),
-            ("current_gain", self.current_gain),
-        ] {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err((name, v, "must be positive"));
-            }
-        }
-        for (name, v) in [
-            ("motor_damping", self.motor_damping),
-            ("joint_damping", self.joint_damping),
-        ] {
-            if !(v >= 0.0 && v.is_finite()) {
-                return Err((name, v, "must not be negative"));
-            }
-        }
-        for (name, v) in [
-            ("motor_angle_start", self.motor_angle_start),
-            ("joint_angle_start", self.joint_angle_start),
-        ] {
-            if !v.is_finite() {
-                return Err((name, v, "must be finite"));
-            }
-        }
-        Ok(())
     }
 }
 

@@ -1,5 +1,6 @@
 //! A minimal C master for tests that call the exported fmi2 functions
-//! directly: a logger that records every message, and the list of FMUs.
+//! directly: a logger that records every message. Tests run their checks
+//! for every FMU with the registry's `actuator_fmus::each_fmu!`.
 #![allow(dead_code)]
 
 use std::ffi::{c_char, c_void, CStr};
@@ -7,20 +8,6 @@ use std::ptr::null_mut;
 use std::sync::Mutex;
 
 use actuator_fmus::fmi_sys::fmi2::fmi2CallbackFunctions;
-
-/// Run a generic check for every FMU of the project.
-#[macro_export]
-macro_rules! each_fmu {
-    ($check:ident) => {
-        $check::<actuator_fmus::models::HydraulicActuator>();
-        $check::<actuator_fmus::models::ElectricActuator>();
-        $check::<actuator_fmus::models::HydraulicForceController>();
-        $check::<actuator_fmus::models::ElectricTorqueController>();
-        $check::<actuator_fmus::models::SeaPlant>();
-        $check::<actuator_fmus::models::SeaImpedanceController>();
-        $check::<actuator_fmus::models::ReferenceSignal>();
-    };
-}
 
 /// (instance name, status, message) of every logged message.
 static MESSAGES: Mutex<Vec<(String, u32, String)>> = Mutex::new(Vec::new());

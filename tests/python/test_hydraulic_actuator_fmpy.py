@@ -125,10 +125,30 @@ def test_wrong_guid_fails_to_instantiate_with_a_message(master):
 
 @pytest.mark.parametrize(
     "name,value",
-    [("load_mass", 0.0), ("piston_diameter", 0.0), ("rod_diameter", 0.02), ("dead_volume_a", 0.0),
-     ("bulk_modulus", 0.0), ("position_start", 0.1)],
+    [("load_mass", 0.0), ("piston_diameter", 0.0), ("dead_volume_a", 0.0), ("bulk_modulus", 0.0),
+     ("position_start", -0.01)],
 )
-def test_out_of_range_parameter_is_rejected_at_initialisation(master, name, value):
+def test_out_of_range_parameter_is_rejected_when_set(master, name, value):
+    # Outside the range the model description declares (min): refused by
+    # fmi2SetReal, and the parameter keeps its value.
+    m = master(NAME)
+    s = m.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    expect_error(m, lambda: s.setReal([m.vr[name]], [value]), name, "outside the physical range")
+    default = next(v.start for v in m.md.modelVariables if v.name == name)
+    assert s.getReal([m.vr[name]]) == [float(default)]
+    s.exitInitializationMode()
+    s.doStep(0.0, 1e-3)
+    s.terminate()
+    s.freeInstance()
+
+
+@pytest.mark.parametrize(
+    "name,value",
+    [("rod_diameter", 0.02), ("position_start", 0.1), ("supply_pressure", -1e3)],
+)
+def test_parameter_breaking_a_rule_between_parameters_is_rejected_at_initialisation(master, name, value):
     m = master(NAME)
     s = m.instantiate()
     s.setupExperiment(startTime=0.0)

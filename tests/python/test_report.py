@@ -78,7 +78,7 @@ def test_table1_in_the_report_matches_the_paper(report):
                 continue
             # The page quotes the paper as printed ...
             assert number(paper_cell) == pytest.approx(printed, rel=1e-12), (fn, col)
-            # ... and ours is within SPEC E5's limits of it.
+            # ... and ours is within E5's limits of it.
             assert ours is not None, (fn, col)
             if col == "phase_margin_deg":
                 assert abs(ours - printed) <= 0.5, (fn, ours, printed)

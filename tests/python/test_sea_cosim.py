@@ -1,4 +1,4 @@
-"""E6 and E8 of SPEC.md as co-simulations of SeaImpedanceController + SeaPlant
+"""E6 and E8 of docs/model-reference.md as co-simulations of SeaImpedanceController + SeaPlant
 through fmpy, checked against the paper's claims and an independent linear
 model of S(14) built here with python-control."""
 
@@ -31,7 +31,7 @@ def step(ctrl_params=None, t_end=0.5, h=H):
 
 
 def linear_step(gains, t, fqd=50.0, ftd=100.0, delays=(0.5e-3, 0.5e-3, 0.5e-3), extra_delay=0.0):
-    """q_j for a q_des step: the SPEC plant equations in state space and the
+    """q_j for a q_des step: the documented plant equations in state space and the
     Fig. 3 controller in continuous time, wired with python-control; delays
     as Pade approximants (order 4, or 2 for the sampling delay)."""
     K_q, B_q, K_t, B_t = gains

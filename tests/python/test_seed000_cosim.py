@@ -1,4 +1,4 @@
-"""E2-E4 of SPEC.md as co-simulations of the seed 000 controller FMUs with
+"""E2-E4 of docs/model-reference.md as co-simulations of the seed 000 controller FMUs with
 their plants through fmpy, and the tuned loops' margins recomputed with
 python-control on a linear model written out here from H(5), H(7), H(12)-H(15)."""
 
@@ -15,7 +15,7 @@ from cosim import force_step, step_metrics  # noqa: E402
 
 H = 1e-4
 
-# SPEC.md defaults.
+# The documented defaults (docs/model-reference.md).
 HYD = dict(d_p=0.016, d_r=0.010, L=0.08, V0=1e-6, beta=1.3e9, p_s=16e6, p_t=0.0, Q_n=4.1667e-5, dp_n=3.5e6,
            w_v=1600.0, D_v=0.5, M=50.0, B=700.0, x0=0.04, p_b0=8e6)
 ELE = dict(N=100.0, K_te=2.7e4, J_m=4e-5, B_m=1e-4, K_i=0.1, K_w=0.1, R=1.0, J_l=1.0, B_l=1.0)

@@ -1,4 +1,4 @@
-"""Issue 5, "Show" 1: each closed loop of dist/*.ssp gives the same outputs
+"""Each closed loop of dist/*.ssp gives the same outputs
 in three independent FMI 2.0 masters:
 
 (a) fmpy: the FMU2Slave master of scripts/experiments/cosim.py (`Loop`),

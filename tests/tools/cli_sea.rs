@@ -206,7 +206,7 @@ fn sea_impedance_meets_the_papers_asymptotes() {
         assert!((csv.col(&format!("{case}_phase_deg"))[lo] + 90.0).abs() < 3.0);
     }
     // S(21): the ideal case tends to k (I_m + beta B_t B_q) / (I_m jw), with
-    // the SPEC's plant constants and the Fig. 6 caption's B_t, B_q.
+    // the documented plant constants and the Fig. 6 caption's B_t, B_q.
     let (k, im, beta) = (219.0, 0.2223, 5.134);
     let e = k * (im + beta * 0.146 * 2.49) / (im * w(hi));
     let z = csv.col("ideal_mag")[hi];

@@ -16,7 +16,7 @@ use fmi2_export::model_description::{guid, model_description_xml};
 fn committed_model_descriptions_are_current() {
     for fmu in all_fmus() {
         let path = format!(
-            "{}/modelDescription/{}.xml",
+            "{}/../modelDescription/{}.xml",
             env!("CARGO_MANIFEST_DIR"),
             fmu.name
         );
@@ -102,7 +102,7 @@ fn every_model_description_is_consistent() {
 
 #[test]
 fn hydraulic_actuator_description_is_consistent() {
-    // SPEC names and units a master relies on.
+    // The documented names and units a master relies on.
     let xml = model_description_xml::<HydraulicActuator>();
     for (name, unit) in [
         ("valve_command", "1"),

@@ -6,12 +6,14 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use actuator_fmus::analysis::sea_loop::{LoopDynamics, SeaLoop};
-use actuator_fmus::control::sea_gains::{critically_damped_gains, SeaModel};
+use actuator_fmus::control::sea_gains::critically_damped_gains;
+use actuator_fmus::control::sea_loop::{LoopDynamics, SeaLoop};
+use actuator_fmus::physics::sea;
 
 fn dist(name: &str) -> PathBuf {
+    // The tools crate sits one level below the repository root.
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("dist")
+        .join("../dist")
         .join(name);
     assert!(
         path.exists(),
@@ -105,7 +107,7 @@ fn the_step_settles_at_the_steady_state_of_the_linear_sea_model() {
     assert_eq!(r[500], AMPLITUDE);
     // Linear model of S(14) with the FMU's filters and gains; the delays
     // do not change the DC gain.
-    let model = SeaModel::default();
+    let model = sea::Parameters::UT_SEA;
     let gains = critically_damped_gains(&model, 14.0).unwrap();
     let lp = SeaLoop::new(model, gains, LoopDynamics::default());
     let steady = AMPLITUDE * lp.closed_loop_without_delays().dc_gain();

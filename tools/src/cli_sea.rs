@@ -7,9 +7,10 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 
-use actuator_fmus::analysis::sea_loop::{table1 as table1_rows, LoopDynamics, SeaLoop};
 use actuator_fmus::analysis::step::step_response;
-use actuator_fmus::control::{critically_damped_gains, paper_row, SeaModel};
+use actuator_fmus::control::sea_loop::{table1 as table1_rows, LoopDynamics, SeaLoop};
+use actuator_fmus::control::{critically_damped_gains, paper_row};
+use actuator_fmus::physics::sea;
 
 /// Arguments of `table1`.
 #[derive(Args)]
@@ -159,7 +160,7 @@ pub fn gain_scale(args: &GainScaleArgs) -> Result<()> {
     if let Some(bad) = args.gs.iter().find(|g| !(g.is_finite() && **g > 0.0)) {
         bail!("gain scale GS = {bad} must be finite and > 0");
     }
-    let model = SeaModel::default();
+    let model = sea::Parameters::UT_SEA;
     let nominal = critically_damped_gains(&model, args.f_n)?;
     let rows = args
         .gs
@@ -325,7 +326,7 @@ mod tests {
         // GS = 1, ideal loop: q_j/q_des = w^4/(s+w)^4 + (beta B_t K_q / A) s/(s+w)^4,
         // A = I_m I_j / k; its step response is
         // 1 - e^{-x}(1 + x + x^2/2 + x^3/6) + c t^3 e^{-x} / 6, x = w t.
-        let model = SeaModel::default();
+        let model = sea::Parameters::UT_SEA;
         let f = 14.0;
         let g = critically_damped_gains(&model, f).unwrap();
         let sea = SeaLoop::new(model, g, LoopDynamics::ideal());

@@ -1,6 +1,6 @@
 //! Subcommands `sea-bode` and `sea-delays`: the closed-loop Bode data of
 //! seed 002 Fig. 8 and the delay sensitivity of Fig. 4 (b), (c), computed by
-//! `actuator_fmus::analysis::sea_loop` with the critically damped gains.
+//! `actuator_fmus::control::sea_loop` with the critically damped gains.
 
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -9,8 +9,9 @@ use anyhow::{bail, Result};
 use clap::Args;
 
 use actuator_fmus::analysis::freq::{self, bode};
-use actuator_fmus::analysis::sea_loop::{default_grid, LoopDynamics, SeaLoop};
-use actuator_fmus::control::{critically_damped_gains, SeaModel};
+use actuator_fmus::control::critically_damped_gains;
+use actuator_fmus::control::sea_loop::{default_grid, LoopDynamics, SeaLoop};
+use actuator_fmus::physics::sea;
 
 use crate::cli_sea::write_csv;
 
@@ -79,7 +80,7 @@ pub(crate) fn widths(heads: &[&str]) -> Vec<usize> {
 
 /// The SEA at `f_n` with critically damped gains and the given loop dynamics.
 fn sea_at(f_n: f64, dynamics: LoopDynamics) -> Result<SeaLoop> {
-    let model = SeaModel::default();
+    let model = sea::Parameters::UT_SEA;
     Ok(SeaLoop::new(
         model,
         critically_damped_gains(&model, f_n)?,

@@ -8,9 +8,10 @@ use anyhow::{bail, Result};
 use clap::Args;
 
 use actuator_fmus::analysis::freq::{bode, wrap_pi, BodePoint};
-use actuator_fmus::analysis::sea_loop::{LoopDynamics, SeaLoop};
 use actuator_fmus::analysis::Complex;
-use actuator_fmus::control::{critically_damped_gains, Gains, SeaModel};
+use actuator_fmus::control::sea_loop::{LoopDynamics, SeaLoop};
+use actuator_fmus::control::{critically_damped_gains, Gains};
+use actuator_fmus::physics::sea;
 
 use crate::cli_sea::write_csv;
 use crate::cli_sea_freq::{hz_grid, table_line, widths};
@@ -94,7 +95,7 @@ fn cases(torque_filter: Option<f64>) -> [Case; 4] {
 
 /// The asymptotes the paper states, at s = j w.
 struct Asymptotes {
-    model: SeaModel,
+    model: sea::Parameters,
     gains: Gains,
     damping_delay: f64,
 }
@@ -161,7 +162,7 @@ pub fn sea_impedance(args: &ImpedanceArgs) -> Result<()> {
             bail!("torque filter cut-off = {f} Hz must be finite and > 0");
         }
     }
-    let model = SeaModel::default();
+    let model = sea::Parameters::UT_SEA;
     let gains = critically_damped_gains(&model, args.f_n)?;
     let cases = cases(args.torque_filter);
     let asym = Asymptotes {

@@ -133,7 +133,7 @@ fn model_descriptions(out: &Path, guids: &Path, check: bool) -> Result<()> {
     }
     if !stale.is_empty() {
         bail!(
-            "stale model descriptions: {} (regenerate: cargo run --release -- model-description, then rebuild)",
+            "stale model descriptions: {} (regenerate: target/release/actuator-fmus model-description, then rebuild)",
             stale.join(", ")
         );
     }

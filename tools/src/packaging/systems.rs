@@ -21,7 +21,7 @@ pub fn all_systems() -> Vec<SystemSpec> {
 }
 
 /// Seed 002 Fig. 3: the cascaded impedance controller on the SEA, with a
-/// 0.1 rad joint-angle step at 0.05 s (SPEC E6: applied after t = 0, so the
+/// 0.1 rad joint-angle step at 0.05 s (E6: applied after t = 0, so the
 /// torque-derivative kick is seen). Components are listed controller before
 /// plant, the Gauss–Seidel order in which the plant sees the current
 /// command.
@@ -65,7 +65,7 @@ fn step_at_zero(amplitude: f64) -> [(&'static str, super::ssp::ParameterValue); 
     ]
 }
 
-/// Seed 000 Fig. 5 (SPEC E2): a 100 N force step at t = 0 on the HyQ HFE
+/// Seed 000 Fig. 5 (E2): a 100 N force step at t = 0 on the HyQ HFE
 /// cylinder from rest at mid stroke, under the auto-tuned PID with nominal
 /// load motion compensation H(10).
 pub fn hydraulic_force_loop() -> SystemSpec {
@@ -86,7 +86,7 @@ pub fn hydraulic_force_loop() -> SystemSpec {
     .connect("plant.pressure_b", "ctrl.pressure_b_measured")
 }
 
-/// Seed 000 Fig. 6 (SPEC E3): a 10 N.m torque step at t = 0 on the HyQ HAA
+/// Seed 000 Fig. 6 (E3): a 10 N.m torque step at t = 0 on the HyQ HAA
 /// harmonic drive (J_l = 1 kg.m2, B_l = 1 N.m.s/rad), under the auto-tuned
 /// PID with nominal load motion compensation H(11).
 pub fn electric_torque_loop() -> SystemSpec {

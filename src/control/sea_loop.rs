@@ -1,8 +1,9 @@
-//! Series elastic actuator under cascaded impedance + torque control
-//! (Zhao, Paine, Sentis, "Feedback Parameter Selection for Impedance Control
-//! of Series Elastic Actuators"; equation numbers S(n) are the paper's):
-//! the loops of Fig. 3 with filters and exact delays, their margins
-//! (Table I), the closed loop S(14) and the impedance S(19)-(23).
+//! Analysis of the designed SEA loop: the series elastic actuator under
+//! cascaded impedance + torque control (Zhao, Paine, Sentis, "Feedback
+//! Parameter Selection for Impedance Control of Series Elastic Actuators";
+//! equation numbers S(n) are the paper's): the loops of Fig. 3 with filters
+//! and exact delays, their margins (Table I), the closed loop S(14) and the
+//! impedance S(19)-(23).
 //!
 //! Plant (joint coordinates):
 //!   I_m q_m'' + b_m q_m' + k (q_m - q_j) = beta i_m,
@@ -12,19 +13,22 @@
 //!   i_m = tau_des / beta + C e,  C = K_t + B_t Q_td s,
 //!   e = tau_des - e^{-T_t s} tau_k                                        S(10,11)
 //!
-//! The model constants and the critically damped gains come from
-//! [`crate::control`].
+//! The model is the plant's [`sea::Parameters`], the gains are those of
+//! [`super::sea_gains`]; the frequency-domain tools come from
+//! [`crate::analysis`].
 
+use super::sea_gains::{critically_damped_gains, GainError, Gains};
 use crate::analysis::freq::{self, Margins};
 use crate::analysis::poly::Poly;
 use crate::analysis::tf::{delay_at, lowpass_at, Tf};
-use crate::control::{critically_damped_gains, GainError, Gains, SeaModel};
+use crate::physics::sea;
 use nalgebra::Complex;
 use std::f64::consts::PI;
 
 type C64 = Complex<f64>;
 
-/// Filters and delays of the controller (SPEC defaults: 50 Hz, 100 Hz, 0.5 ms each).
+/// Filters and delays of the controller (SeaImpedanceController defaults:
+/// 50 Hz, 100 Hz, 0.5 ms each).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LoopDynamics {
     /// Joint velocity filter Q_qd cut-off f_qd [Hz]; `None` = no filter.
@@ -82,8 +86,8 @@ pub fn default_grid() -> Vec<f64> {
 /// One SEA with its controller: model, gains and loop dynamics.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SeaLoop {
-    /// Plant constants.
-    pub model: SeaModel,
+    /// Plant constants (the start angles are not used).
+    pub model: sea::Parameters,
     /// Feedback gains.
     pub gains: Gains,
     /// Filters and delays.
@@ -92,7 +96,7 @@ pub struct SeaLoop {
 
 impl SeaLoop {
     /// Bundles model, gains and loop dynamics.
-    pub fn new(model: SeaModel, gains: Gains, dynamics: LoopDynamics) -> Self {
+    pub fn new(model: sea::Parameters, gains: Gains, dynamics: LoopDynamics) -> Self {
         SeaLoop {
             model,
             gains,
@@ -242,9 +246,10 @@ pub struct Table1Row {
     pub phase_margin_deg: f64,
 }
 
-/// Table I for the default model and loop dynamics at the given natural frequencies.
+/// Table I for the default model (the UT-SEA) and loop dynamics at the
+/// given natural frequencies.
 pub fn table1(fns: &[f64]) -> Result<Vec<Table1Row>, GainError> {
-    let model = SeaModel::default();
+    let model = sea::Parameters::UT_SEA;
     fns.iter()
         .map(|&f_n| {
             let gains = critically_damped_gains(&model, f_n)?;
@@ -263,7 +268,7 @@ mod tests {
     use super::*;
     use crate::analysis::step::step_response;
     use crate::analysis::tf::FreqResponse;
-    use crate::control::PAPER_TABLE1;
+    use crate::control::sea_gains::PAPER_TABLE1;
 
     const TABLE1_FN: [f64; 5] = [12.0, 14.0, 16.0, 18.0, 20.0];
 
@@ -289,7 +294,7 @@ mod tests {
     #[test]
     fn ideal_closed_loop_matches_s14_closed_form() {
         // S(14) without filters/delays: K_q (1 + beta K_t + beta B_t s) / (A (s + w)^4).
-        let model = SeaModel::default();
+        let model = sea::Parameters::UT_SEA;
         let f = 16.0;
         let g = critically_damped_gains(&model, f).unwrap();
         let sea = SeaLoop::new(model, g, LoopDynamics::ideal());
@@ -317,7 +322,7 @@ mod tests {
     #[test]
     fn ideal_step_with_torque_derivative_zero() {
         // Step of S(14) ideal = step of w^4/(s+w)^4 plus (beta B_t K_q / A) t^3 e^{-wt} / 6.
-        let model = SeaModel::default();
+        let model = sea::Parameters::UT_SEA;
         let f = 14.0;
         let g = critically_damped_gains(&model, f).unwrap();
         let sea = SeaLoop::new(model, g, LoopDynamics::ideal());
@@ -337,7 +342,7 @@ mod tests {
 
     #[test]
     fn e6_paper_claims() {
-        let model = SeaModel::default();
+        let model = sea::Parameters::UT_SEA;
         let dflt = LoopDynamics::default();
         // Fig. 8: larger f_n, higher closed-loop bandwidth.
         let bw: Vec<f64> = TABLE1_FN
@@ -384,7 +389,7 @@ mod tests {
         // while two cases with filtering have phase margins larger than 16 deg";
         // the four cases differ in the VELOCITY filter and the delays (the
         // 100 Hz torque-derivative filter stays in).
-        let model = SeaModel::default();
+        let model = sea::Parameters::UT_SEA;
         let g = critically_damped_gains(&model, 30.0).unwrap();
         for vf in [None, Some(50.0)] {
             for delay in [0.0, 0.5e-3] {
@@ -404,7 +409,7 @@ mod tests {
 
     #[test]
     fn e7_impedance_asymptotes() {
-        let model = SeaModel::default();
+        let model = sea::Parameters::UT_SEA;
         let g = critically_damped_gains(&model, 30.0).unwrap();
         let k = model.spring_stiffness;
         let (im, be) = (model.motor_inertia, model.current_gain);
@@ -443,7 +448,7 @@ mod tests {
     fn impedance_zeros_are_closed_loop_poles() {
         // Free joint: I_j s^2 q_j + b_j s q_j = tau_k = -s Z q_j, so the
         // closed-loop poles solve Z(s) + I_j s + b_j = 0. Ideal: at s = -w_n.
-        let model = SeaModel::default();
+        let model = sea::Parameters::UT_SEA;
         let (ij, bj) = (model.joint_inertia, model.joint_damping);
         let f = 18.0;
         let g = critically_damped_gains(&model, f).unwrap();
