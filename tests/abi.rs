@@ -61,7 +61,7 @@ fn instantiate<M: FmuModel>(name: &str) -> fmi2Component {
     let c = instantiate_with::<M>(
         name,
         fmi2Type_fmi2CoSimulation,
-        &M::GUID.to_string(),
+        M::GUID,
         Some("file:///tmp/"),
         Some(cb),
     );

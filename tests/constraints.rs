@@ -5,22 +5,29 @@
 //! outside:
 //!
 //! * fmi2SetReal refuses every value just outside a declared min or max (the
-//!   neighbouring double; for a positive min also 0 and a negative value)
-//!   and accepts the bounds themselves and every other value inside them;
+//!   neighbouring double; for a positive min also 0 and negative values),
+//!   naming the variable, and accepts the bounds themselves and 0, -1 and
+//!   the start value wherever the declaration allows them;
 //! * `validate()`, what fmi2ExitInitializationMode checks before
-//!   initialising, refuses no value the declaration allows (the bounds, and
-//!   0 and -1 where the declaration allows them) unless the refusal names
-//!   another parameter too (a rule between parameters: rod thinner than the
-//!   piston, start position within the stroke, ...). A parameter declared
-//!   `min = 0` whose zero `validate()` then refuses on its own fails here;
-//! * where a declaration allows 0, the FMU initialised with that 0 (the rest
-//!   at its defaults) steps with finite outputs, or initialisation refuses
-//!   it: a declaration loosened beyond what the equations can take fails.
+//!   initialising, refuses no value the declaration allows (the bounds, 0
+//!   and -1 where allowed, each enumeration item) unless the refusal is a
+//!   rule between parameters: giving the parameters its message names other
+//!   declared values (up to three of them) makes it accept. A parameter
+//!   declared `min = 0` whose zero `validate()` refuses on its own fails
+//!   here, and so does `position_start = -1` refused as "within [0, stroke]"
+//!   with no min declared. The smallest positive double, a positive min, is
+//!   a bound rather than a value: there a refusal need only name another
+//!   parameter (the rod must be thinner than such a piston);
+//! * where a declaration allows 0, the FMU given that 0 (the rest at its
+//!   defaults) initialises and steps with finite outputs, or initialisation
+//!   refuses it naming another parameter: with the single-parameter checks
+//!   gone from `validate()`, a declaration loosened beyond what the
+//!   equations take (a zero mass, a zero sample period) fails here.
 
-use actuator_fmus::fmi2::instance::{Simulation, Value};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use actuator_fmus::fmi2::{BaseType, Causality, FmuModel, Instance, Kind, ModelError};
+use actuator_fmus::fmi2::instance::{Simulation, Value};
+use actuator_fmus::fmi2::{BaseType, Causality, FmuModel, Instance, Kind};
 use fmi2_export::model_description::model_description_xml;
 
 /// A Real variable as the model description declares it.
@@ -180,15 +187,112 @@ fn words(message: &str) -> Vec<&str> {
         .collect()
 }
 
+/// `validate()`, a panic counting as a refusal.
+fn verdict<M: FmuModel>(m: &M) -> Result<(), String> {
+    match catch_unwind(AssertUnwindSafe(|| m.validate())) {
+        Ok(r) => r.map_err(|e| e.message),
+        Err(_) => Err("validate() panics".into()),
+    }
+}
+
+/// One way to change one parameter.
+type Move<M> = Box<dyn Fn(&mut M)>;
+
+/// For each parameter, values its declaration allows to try as a witness:
+/// its bounds, 0, +-1, powers of ten and multiples of its start value; for
+/// an Integer or Boolean, every value (every item of an enumeration).
+fn witnesses<M: FmuModel>() -> Vec<(&'static str, Vec<Move<M>>)> {
+    let declared = declared_reals::<M>();
+    let mut out = Vec::new();
+    for v in M::variables() {
+        if v.causality != Causality::Parameter {
+            continue;
+        }
+        let moves: Vec<Move<M>> = match v.kind {
+            Kind::Real { set: Some(set), .. } => {
+                let d = declared
+                    .iter()
+                    .find(|d| d.name == v.name)
+                    .expect("declared");
+                let start = d.start.unwrap_or(1.0);
+                let mut xs = vec![0.0, 1.0, -1.0];
+                xs.extend(d.min.into_iter().chain(d.max));
+                for k in (-12..=12).step_by(3) {
+                    let f = 10f64.powi(k);
+                    xs.extend([f, -f, start * f, -start * f]);
+                }
+                xs.into_iter()
+                    .filter(|&x| d.allows(x))
+                    .map(|x| Box::new(move |m: &mut M| set(m, x)) as Move<M>)
+                    .collect()
+            }
+            Kind::Integer {
+                set: Some(set),
+                min,
+                max,
+                enumeration,
+                ..
+            } => {
+                let values: Vec<i32> = match enumeration {
+                    Some(e) => e.items.iter().map(|i| i.1).collect(),
+                    None => (min.unwrap_or(-2)..=max.unwrap_or(2)).take(100).collect(),
+                };
+                values
+                    .into_iter()
+                    .map(|x| Box::new(move |m: &mut M| set(m, x)) as Move<M>)
+                    .collect()
+            }
+            Kind::Boolean { set: Some(set), .. } => [false, true]
+                .into_iter()
+                .map(|x| Box::new(move |m: &mut M| set(m, x)) as Move<M>)
+                .collect(),
+            _ => continue,
+        };
+        out.push((v.name, moves));
+    }
+    out
+}
+
+/// Whether `m`, refused by `validate()`, is accepted once up to `depth`
+/// parameters the refusals name (never those in `fixed`) take other
+/// declared values: then the refusal is a rule between parameters.
+fn explained<M: FmuModel>(
+    m: &M,
+    fixed: &mut Vec<&'static str>,
+    depth: usize,
+    moves: &[(&'static str, Vec<Move<M>>)],
+) -> bool {
+    let message = match verdict(m) {
+        Ok(()) => return true,
+        Err(e) => e,
+    };
+    if depth == 0 || message == "validate() panics" {
+        return false;
+    }
+    let named = words(&message);
+    for (q, ways) in moves {
+        if fixed.contains(q) || !named.contains(q) {
+            continue;
+        }
+        fixed.push(q);
+        for change in ways {
+            let mut changed = m.clone();
+            change(&mut changed);
+            if explained(&changed, fixed, depth - 1, moves) {
+                fixed.pop();
+                return true;
+            }
+        }
+        fixed.pop();
+    }
+    false
+}
+
 fn validate_refuses_nothing_the_declaration_allows<M: FmuModel>(failures: &mut Vec<String>) {
     let vars = M::variables();
-    let parameters: Vec<&str> = vars
-        .iter()
-        .filter(|v| v.causality == Causality::Parameter)
-        .map(|v| v.name)
-        .collect();
+    let moves = witnesses::<M>();
     let start = Simulation::<M>::with_start_values().model;
-    if let Err(e) = start.validate() {
+    if let Err(e) = verdict(&start) {
         failures.push(format!(
             "{}: the start values fail validate(): {e}",
             M::NAME
@@ -196,6 +300,10 @@ fn validate_refuses_nothing_the_declaration_allows<M: FmuModel>(failures: &mut V
         return;
     }
     let mut cases = 0;
+    let mut between = 0;
+    // The values to try: for a Real, its declared bounds and 0 and -1 where
+    // the declaration allows them; for an enumeration, each item.
+    let mut tries: Vec<(&'static str, String, bool, Move<M>)> = Vec::new();
     for d in declared_reals::<M>() {
         if d.causality != "parameter" {
             continue;
@@ -204,40 +312,25 @@ fn validate_refuses_nothing_the_declaration_allows<M: FmuModel>(failures: &mut V
         let Kind::Real { set: Some(set), .. } = var.kind else {
             panic!("{}: parameter {} has no setter", M::NAME, d.name)
         };
-        let candidates = [d.min, d.max, Some(0.0), Some(-1.0)];
-        for x in candidates.into_iter().flatten().filter(|&x| d.allows(x)) {
-            cases += 1;
-            let mut m = start.clone();
-            set(&mut m, x);
-            let e = match catch_unwind(AssertUnwindSafe(|| m.validate())) {
-                Ok(Ok(())) => continue,
-                Ok(Err(e)) => e,
-                Err(_) => {
-                    failures.push(format!(
-                        "{}: {} = {x:e} is allowed by its declaration but validate() panics",
-                        M::NAME,
-                        d.name
-                    ));
-                    continue;
-                }
-            };
-            let named = words(&e.message);
-            let other = parameters
-                .iter()
-                .find(|&&p| p != d.name && named.contains(&p));
-            if other.is_none() {
-                failures.push(format!(
-                    "{}: {} = {x:e} is allowed by its declaration [{:?}, {:?}] but validate() \
-                     refuses it on its own: {e}",
-                    M::NAME,
-                    d.name,
-                    d.min,
-                    d.max
-                ));
-            }
+        let mut xs: Vec<f64> = [d.min, d.max, Some(0.0), Some(-1.0)]
+            .into_iter()
+            .flatten()
+            .filter(|&x| d.allows(x))
+            .collect();
+        xs.dedup();
+        for x in xs {
+            // The smallest positive double is a bound, not a value meaningful
+            // on its own: another parameter may have to be smaller still
+            // (the rod within the piston), so naming it is explanation enough.
+            let tiny = x > 0.0 && x < 1e-300;
+            tries.push((
+                var.name,
+                format!("{x:e}"),
+                tiny,
+                Box::new(move |m: &mut M| set(m, x)),
+            ));
         }
     }
-    // Every item of a declared enumeration is valid on its own, too.
     for v in vars {
         if let Kind::Integer {
             set: Some(set),
@@ -246,23 +339,41 @@ fn validate_refuses_nothing_the_declaration_allows<M: FmuModel>(failures: &mut V
         } = v.kind
         {
             for &(item, value, _) in e.items {
-                cases += 1;
-                let mut m = start.clone();
-                set(&mut m, value);
-                let verdict = catch_unwind(AssertUnwindSafe(|| m.validate()))
-                    .unwrap_or_else(|_| Err(ModelError::new("validate() panics")));
-                if let Err(err) = verdict {
-                    failures.push(format!(
-                        "{}: {} = {value} ({item}) is an item of {} but validate() refuses it: {err}",
-                        M::NAME,
-                        v.name,
-                        e.name
-                    ));
-                }
+                tries.push((
+                    v.name,
+                    format!("{value} ({item})"),
+                    false,
+                    Box::new(move |m: &mut M| set(m, value)),
+                ));
             }
         }
     }
-    println!("{}: {cases} allowed values validated", M::NAME);
+    for (name, value, tiny, apply) in tries {
+        cases += 1;
+        let mut m = start.clone();
+        apply(&mut m);
+        let Err(e) = verdict(&m) else { continue };
+        between += 1;
+        let ok = if tiny {
+            e != "validate() panics"
+                && words(&e)
+                    .iter()
+                    .any(|w| *w != name && moves.iter().any(|(q, _)| q == w))
+        } else {
+            explained(&m, &mut vec![name], 3, &moves)
+        };
+        if !ok {
+            failures.push(format!(
+                "{}: {name} = {value} is allowed by its declaration, but validate() refuses \
+                 it whatever the other parameters it names: {e}",
+                M::NAME,
+            ));
+        }
+    }
+    println!(
+        "{}: {cases} declared values validated, {between} refused by a rule between parameters",
+        M::NAME
+    );
 }
 
 fn real_outputs<M: FmuModel>(inst: &mut Instance<M>) -> Vec<(&'static str, f64)> {
@@ -281,6 +392,11 @@ fn real_outputs<M: FmuModel>(inst: &mut Instance<M>) -> Vec<(&'static str, f64)>
 }
 
 fn an_allowed_zero_initialises_and_steps<M: FmuModel>(failures: &mut Vec<String>) {
+    let parameters: Vec<&str> = M::variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+        .map(|v| v.name)
+        .collect();
     let mut cases = 0;
     for d in declared_reals::<M>() {
         if d.causality != "parameter" || !d.allows(0.0) || d.start == Some(0.0) {
@@ -289,9 +405,21 @@ fn an_allowed_zero_initialises_and_steps<M: FmuModel>(failures: &mut Vec<String>
         cases += 1;
         let mut inst = fresh::<M>("zero");
         set_real(&mut inst, d.vr, 0.0).unwrap();
-        // Refused at initialisation (a rule between parameters, or a
-        // controller that cannot tune for it) is a clean answer too.
-        if inst.exit_initialization_mode().is_err() {
+        // Refused at initialisation by a rule between parameters (its
+        // message names another one) is a clean answer too.
+        if let Err(e) = inst.exit_initialization_mode() {
+            if !words(&e.message)
+                .iter()
+                .any(|w| *w != d.name && parameters.contains(w))
+            {
+                failures.push(format!(
+                    "{}: {} = 0 is allowed by its declaration, but initialisation refuses it \
+                     without naming another parameter: {}",
+                    M::NAME,
+                    d.name,
+                    e.message
+                ));
+            }
             continue;
         }
         let h = M::DEFAULT_EXPERIMENT.step_size;

@@ -170,7 +170,7 @@ pub fn deserialize_state(data: &[u8]) {
 fn deserialize_into<M: FmuModel>(mode: u8, bytes: &[u8]) {
     let cb = callbacks();
     let data = if mode % 2 == 1 {
-        envelope(&M::GUID.to_string(), bytes)
+        envelope(M::GUID, bytes)
     } else {
         bytes.to_vec()
     };

@@ -273,7 +273,7 @@ pub fn real_cubic_roots(a3: f64, a2: f64, a1: f64, a0: f64) -> Vec<f64> {
         *x -= shift;
         *x = newton_polish(&[a0, a1, a2, a3], *x);
     }
-    t.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    t.sort_by(|a, b| a.total_cmp(b));
     t
 }
 
@@ -292,7 +292,7 @@ pub fn real_quadratic_roots(a: f64, b: f64, c: f64) -> Vec<f64> {
     } else {
         vec![q / a, c / q]
     };
-    r.sort_by(|x, y| x.partial_cmp(y).unwrap());
+    r.sort_by(|x, y| x.total_cmp(y));
     r
 }
 

@@ -51,6 +51,12 @@ pub enum GainError {
         /// The requested natural frequency [Hz].
         f_n: f64,
     },
+    /// The closed form overflows: the model's constants and f_n are too far
+    /// apart in scale for the coefficients of S(17) to be represented.
+    NotRepresentable {
+        /// The requested natural frequency [Hz].
+        f_n: f64,
+    },
     /// S(17) has no solution with all four gains positive.
     NoPositiveSolution {
         /// The requested natural frequency [Hz].
@@ -66,6 +72,11 @@ impl fmt::Display for GainError {
             GainError::InvalidFrequency { f_n } => {
                 write!(f, "natural frequency f_n = {f_n} Hz must be finite and > 0")
             }
+            GainError::NotRepresentable { f_n } => write!(
+                f,
+                "the critically damped gain equations at f_n = {f_n} Hz overflow for this model \
+                 (its constants and f_n differ too much in scale)"
+            ),
             GainError::NoPositiveSolution { f_n, reason } => write!(
                 f,
                 "no critically damped gain set with all gains positive at f_n = {f_n} Hz: {reason}"
@@ -109,6 +120,17 @@ pub fn critically_damped_gains(model: &sea::Parameters, f_n: f64) -> Result<Gain
     let a = im * ij / k;
     let b = (4.0 * a * w - (im * bj + ij * bm) / k) / ij;
     let b_t = b / beta;
+    let e = 6.0 * a * w * w - bm * bj / k - im;
+    // The cubic in P below, highest power first.
+    let cubic = [
+        -ij,
+        e,
+        b * (bm - 4.0 * a * w.powi(3)),
+        b * b * a * w.powi(4),
+    ];
+    if !(b_t.is_finite() && cubic.iter().all(|c| c.is_finite())) {
+        return Err(GainError::NotRepresentable { f_n });
+    }
     if b_t <= 0.0 {
         return Err(GainError::NoPositiveSolution {
             f_n,
@@ -118,13 +140,7 @@ pub fn critically_damped_gains(model: &sea::Parameters, f_n: f64) -> Result<Gain
             ),
         });
     }
-    let e = 6.0 * a * w * w - bm * bj / k - im;
-    let roots = real_cubic_roots(
-        -ij,
-        e,
-        b * (bm - 4.0 * a * w.powi(3)),
-        b * b * a * w.powi(4),
-    );
+    let roots = real_cubic_roots(cubic[0], cubic[1], cubic[2], cubic[3]);
     let mut best: Option<Gains> = None;
     let mut rejected = Vec::new();
     for &p in roots.iter().rev() {
@@ -134,7 +150,10 @@ pub fn critically_damped_gains(model: &sea::Parameters, f_n: f64) -> Result<Gain
             k_t: (p - 1.0) / beta,
             b_t,
         };
-        if g.k_q > 0.0 && g.b_q > 0.0 && g.k_t > 0.0 {
+        if [g.k_q, g.b_q, g.k_t]
+            .iter()
+            .all(|x| *x > 0.0 && x.is_finite())
+        {
             best = Some(g);
             break;
         }
@@ -435,6 +454,50 @@ mod tests {
             Err(GainError::InvalidFrequency { f_n: 0.0 })
         );
         assert!(critically_damped_gains(&model, f64::NAN).is_err());
+    }
+
+    #[test]
+    fn extreme_models_give_finite_positive_gains_or_an_error() {
+        // Every constant over the whole positive range, one at a time, at
+        // extreme and ordinary f_n: never a panic, never a non-finite gain.
+        let scales = [
+            f64::MIN_POSITIVE,
+            1e-300,
+            1e-100,
+            1e-10,
+            1.0,
+            1e10,
+            1e100,
+            1e300,
+            f64::MAX,
+        ];
+        let frequencies = [f64::MIN_POSITIVE, 1e-3, 14.0, 1e6, 1e100, f64::MAX];
+        let (mut ok, mut refused) = (0, 0);
+        for field in 0..6 {
+            for &x in &scales {
+                let mut m = sea::Parameters::UT_SEA;
+                *[
+                    &mut m.motor_inertia,
+                    &mut m.motor_damping,
+                    &mut m.spring_stiffness,
+                    &mut m.joint_inertia,
+                    &mut m.joint_damping,
+                    &mut m.current_gain,
+                ][field] = x;
+                for &f in &frequencies {
+                    match critically_damped_gains(&m, f) {
+                        Ok(g) => {
+                            ok += 1;
+                            for v in [g.k_q, g.b_q, g.k_t, g.b_t] {
+                                assert!(v > 0.0 && v.is_finite(), "{m:?} at {f} Hz: {g:?}");
+                            }
+                        }
+                        Err(_) => refused += 1,
+                    }
+                }
+            }
+        }
+        assert!(ok > 0 && refused > 0, "{ok} designed, {refused} refused");
     }
 
     #[test]

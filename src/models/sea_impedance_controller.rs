@@ -271,11 +271,11 @@ impl SeaImpedanceController {
         if self.gain_mode == MANUAL {
             return Ok(self.manual);
         }
+        // Rules between parameters: f_n must admit positive gains for the
+        // model, and GS must keep them finite. The messages name both sides.
         let m = &self.model;
-        critically_damped_gains(m, self.natural_frequency)
-            .map(|g| g.scaled(self.gain_scale))
+        let g = critically_damped_gains(m, self.natural_frequency)
             .map_err(|e| {
-                // A rule between f_n and the model: name both.
                 ModelError::new(format!(
                     "parameter natural_frequency: {e}, for the model motor_inertia = {}, \
                      motor_damping = {}, spring_stiffness = {}, joint_inertia = {}, \
@@ -287,7 +287,16 @@ impl SeaImpedanceController {
                     m.joint_damping,
                     m.current_gain
                 ))
-            })
+            })?
+            .scaled(self.gain_scale);
+        if ![g.k_q, g.b_q, g.k_t, g.b_t].iter().all(|x| x.is_finite()) {
+            return Err(ModelError::new(format!(
+                "parameter gain_scale = {}: the critically damped gains at natural_frequency = {} Hz \
+                 scaled by it overflow ({g:?})",
+                self.gain_scale, self.natural_frequency
+            )));
+        }
+        Ok(g)
     }
 }
 
@@ -319,9 +328,10 @@ impl FmuModel for SeaImpedanceController {
     }
 
     /// Every parameter's range is declared (and so enforced at
-    /// fmi2SetReal / fmi2SetInteger); what is left is the rule between
-    /// natural_frequency and the model: critically damped gains that are
-    /// all positive must exist.
+    /// fmi2SetReal / fmi2SetInteger); what is left are the rules between
+    /// parameters of [`Self::chosen_gains`]: critically damped gains that
+    /// are all positive must exist at natural_frequency for the model, and
+    /// stay finite once scaled by gain_scale.
     fn validate(&self) -> Result<(), ModelError> {
         self.chosen_gains().map(|_| ())
     }

@@ -1,20 +1,29 @@
-"""The Dask sweep (scripts/perf/dask_sweep.py, a LocalCluster of two
-workers) and the runner's thread sweep (`actuator-fmus sweep --threads 2`)
-give the same summaries on a small grid: same numbers, same verdicts."""
+"""The Dask entry point (scripts/perf/dask_sweep.py) on a LocalCluster of
+two worker processes returns the thread sweep's CSV byte for byte: a grid
+on the hydraulic force loop with a design that fails (an FMU refusing its
+load mass), split into chunks of 2 so that every worker runs several tasks
+and the rows of different tasks are put back in order; and a Latin
+hypercube on the SEA loop through the script's command line."""
 
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from conftest import DIST, ROOT
+
 RUNNER = ROOT / "target" / "release" / "actuator-fmus"
 sys.path.insert(0, str(ROOT / "scripts" / "perf"))
 
-GAINS = [0.0, 1.0]
-MASSES = [25.0, 50.0, 200.0]
-OPTS = ["--stop", "0.1"]
+GRID = [str(DIST / "HydraulicForceLoop.ssp"),
+        "--vary", "ctrl.compensation_gain=0,1", "--vary", "plant.load_mass=25,-1,200",
+        "--metric", "settling_time(plant.force,reference.signal)",
+        "--metric", "overshoot(plant.force,reference.signal)", "--metric", "final(plant.force)",
+        "--stop", "0.1"]
+LHS = [str(DIST / "SeaImpedanceLoop.ssp"),
+       "--vary", "ctrl.natural_frequency=8:20", "--vary", "ctrl.gain_scale=0.5:1.5",
+       "--samples", "7", "--seed", "3", "--metric", "overshoot(plant.joint_angle,reference.signal)",
+       "--stop", "0.2"]
 
 
 @pytest.fixture(scope="module")
@@ -24,18 +33,34 @@ def runner():
     return str(RUNNER)
 
 
-def test_dask_and_thread_sweeps_agree(runner):
+def thread_sweep(runner, args):
+    return subprocess.run([runner, "sweep", *args, "--threads", "2"],
+                          check=True, capture_output=True, text=True).stdout
+
+
+def test_dask_and_thread_sweeps_give_the_same_bytes(runner):
     distributed = pytest.importorskip("dask.distributed")
     import dask_sweep
 
-    threads = subprocess.run(
-        [runner, "sweep", "--threads", "2", "--gains", ",".join(map(str, GAINS)),
-         "--masses", ",".join(map(str, MASSES)), *OPTS],
-        check=True, capture_output=True, text=True).stdout.splitlines()
+    expected = thread_sweep(runner, GRID)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, distributed.Client(cluster) as client:
-        rows = dask_sweep.sweep(client, GAINS, MASSES, OPTS, runner, chunk=2)
-    assert rows == threads
-    assert len(rows) == 1 + len(GAINS) * len(MASSES)
-    verdicts = [r.split(",")[-2:] for r in rows[1:]]
-    assert all(set(v) <= {"true", "false"} for v in verdicts)
+        got = dask_sweep.sweep(client, GRID, runner, chunk=2)
+    assert got == expected
+    lines = got.splitlines()
+    assert len(lines) == 1 + 2 * 3
+    # The refused mass is an error row; the others have metrics.
+    failed = [line for line in lines[1:] if ",-1," in line]
+    assert len(failed) == 2 and all("load_mass" in line for line in failed)
+    assert all(line.endswith(",") for line in lines[1:] if ",-1," not in line)
+
+
+def test_the_script_writes_the_thread_sweeps_csv(runner, tmp_path):
+    pytest.importorskip("dask.distributed")
+    out = tmp_path / "dask.csv"
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "perf" / "dask_sweep.py"),
+                        "--workers", "2", "--chunk", "3", "--runner", runner, "--out", str(out), *LHS],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert out.read_bytes().decode() == thread_sweep(runner, LHS)
+    assert "dask sweep: 7 designs on 2 worker(s)" in r.stderr

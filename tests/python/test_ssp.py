@@ -1,7 +1,9 @@
 """The SSP systems written by `actuator-fmus package`: fmpy reads them (and
-validates them against the SSP 1.0 schema), every connection and parameter
-names real FMU variables with the right causality, type and unit, and the
-Rust runner reproduces the fmpy master of scripts/experiments/cosim.py."""
+validates them against the SSP 1.0 schemas: the .ssd and the shipped
+resources/parameters.ssv), every connection and parameter names real FMU
+variables with the right causality, type and unit, the .ssv holds the same
+values as the inline bindings, and the Rust runner reproduces the fmpy
+master of scripts/experiments/cosim.py."""
 
 import subprocess
 import sys
@@ -10,7 +12,7 @@ import zipfile
 import numpy as np
 import pytest
 from fmpy import read_model_description
-from fmpy.ssp.ssd import read_ssd
+from fmpy.ssp.ssd import read_ssd, read_ssv
 from lxml import etree
 
 from conftest import DIST, ROOT
@@ -93,11 +95,16 @@ def test_connections_go_output_to_input_with_matching_units(system):
         driven.add(end)
 
 
-def test_every_connector_is_an_fmu_input_or_output_with_its_unit(system):
+def test_connectors_are_the_outputs_and_connected_inputs_with_their_units(system):
+    """Every output is a connector, and every connected input; an
+    unconnected input is not (fmpy's simulate_ssp would wire it to the
+    previous connector's source)."""
     ssd, variables, units_of = system
+    connected = {(c.endElement, c.endConnector) for c in ssd.system.connections}
     for c in ssd.system.elements:
-        fmu_io = {n for n, v in variables[c.name].items() if v.causality in ("input", "output")}
-        assert {k.name for k in c.connectors} == fmu_io, c.name
+        outputs = {n for n, v in variables[c.name].items() if v.causality == "output"}
+        inputs = {n for n, v in variables[c.name].items() if v.causality == "input" and (c.name, n) in connected}
+        assert {k.name for k in c.connectors} == outputs | inputs, c.name
         for k in c.connectors:
             v = variables[c.name][k.name]
             assert k.kind == v.causality
@@ -105,23 +112,42 @@ def test_every_connector_is_an_fmu_input_or_output_with_its_unit(system):
                 assert units_of[(c.name, k.name)] == unit_of(v), (c.name, k.name)
 
 
-def test_parameter_bindings_name_parameters_with_valid_values(system):
-    ssd, variables, _ = system
-    seen = 0
+def binding_values(ssd):
+    """{(component, parameter): (type, value text, unit)} of the inline bindings."""
+    out = {}
     for c in ssd.system.elements:
         for b in c.parameterBindings:
             for p in b.parameterValues[0].parameters:
-                v = variables[c.name][p.name]
-                assert v.causality == "parameter", (c.name, p.name)
-                assert p.type == v.type, (c.name, p.name, p.type, v.type)
-                if p.type == "Enumeration":
-                    assert p.value in [i.name for i in v.declaredType.items], (c.name, p.name)
-                if p.type == "Real":
-                    float(p.value)
-                    if p.unit is not None:
-                        assert p.unit == unit_of(v), (c.name, p.name)
-                seen += 1
-    assert seen > 0
+                out[(c.name, p.name)] = (p.type, p.value, p.unit)
+    return out
+
+
+def test_parameter_bindings_name_parameters_with_valid_values(system):
+    ssd, variables, _ = system
+    values = binding_values(ssd)
+    for (comp, name), (ty, value, unit) in values.items():
+        v = variables[comp][name]
+        assert v.causality == "parameter", (comp, name)
+        if v.type == "Enumeration":
+            # Written as the item's Integer value (libcosim aborts on
+            # ssv:Enumeration); it must be one of the items.
+            assert ty == "Integer", (comp, name, ty)
+            assert int(value) in [int(i.value) for i in v.declaredType.items], (comp, name, value)
+        else:
+            assert ty == v.type, (comp, name, ty, v.type)
+        if ty == "Real":
+            float(value)
+            if unit is not None:
+                assert unit == unit_of(v), (comp, name)
+    assert values
+
+
+def test_the_shipped_parameter_set_holds_the_inline_values(system):
+    ssd, _, _ = system
+    path = [p for p in SYSTEMS if p.stem == ssd.name][0]
+    ps = read_ssv(str(path), "resources/parameters.ssv")  # validates against the SSV schema
+    shipped = {tuple(p.name.split(".", 1)): (p.type, p.value, p.unit) for p in ps.parameters}
+    assert shipped == binding_values(ssd)
 
 
 def run_binary(*args):
