@@ -8,13 +8,13 @@ mod c_master;
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
+use actuator_fmus::each_fmu;
 use actuator_fmus::fmi2::abi::{self, ERROR, OK};
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind, Variability};
 use actuator_fmus::fmi_sys::fmi2::*;
 use actuator_fmus::models::{
     ElectricActuator, HydraulicActuator, SeaImpedanceController, SeaPlant,
 };
-use actuator_fmus::each_fmu;
 use c_master::{callbacks, last_message, leaked_callbacks};
 
 fn first_real<M: FmuModel>(causality: Causality, fixed: bool) -> (u32, f64) {

@@ -11,10 +11,10 @@ mod c_master;
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
+use actuator_fmus::each_fmu;
 use actuator_fmus::fmi2::abi::{self, ERROR, FATAL, OK};
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind};
 use actuator_fmus::fmi_sys::fmi2::*;
-use actuator_fmus::each_fmu;
 use c_master::{last_message, leaked_callbacks};
 
 fn instantiate<M: FmuModel>(name: &str) -> fmi2Component {

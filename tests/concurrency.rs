@@ -5,10 +5,10 @@
 use std::ffi::CString;
 use std::ptr::null_mut;
 
+use actuator_fmus::each_fmu;
 use actuator_fmus::fmi2::instance::Value;
 use actuator_fmus::fmi2::{abi, BaseType, Causality, FmuModel, Instance, Kind};
 use actuator_fmus::fmi_sys::fmi2::*;
-use actuator_fmus::each_fmu;
 
 fn inputs<M: FmuModel>() -> Vec<u32> {
     M::variables()
@@ -30,9 +30,9 @@ fn outputs<M: FmuModel>() -> Vec<u32> {
 /// instances of a model without inputs differ.
 fn scaled_parameter<M: FmuModel>() -> Option<(u32, f64)> {
     M::variables().iter().find_map(|v| match v.kind {
-        Kind::Real {
-            start: Some(x), ..
-        } if v.causality == Causality::Parameter && x != 0.0 => Some((v.value_reference, x)),
+        Kind::Real { start: Some(x), .. } if v.causality == Causality::Parameter && x != 0.0 => {
+            Some((v.value_reference, x))
+        }
         _ => None,
     })
 }

@@ -8,9 +8,9 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicIsize, Ordering};
 
+use actuator_fmus::each_fmu;
 use actuator_fmus::fmi2::instance::Value;
 use actuator_fmus::fmi2::{BaseType, FmuModel, Instance};
-use actuator_fmus::each_fmu;
 
 const N: usize = 10_000;
 

@@ -31,8 +31,8 @@ fn every_registered_fmu_has_its_cdylib_crate_and_no_other_exists() {
     for entry in std::fs::read_dir(root().join("fmus")).unwrap() {
         let dir = entry.unwrap().path();
         let manifest = std::fs::read_to_string(dir.join("Cargo.toml")).unwrap();
-        let name = lib_name(&manifest)
-            .unwrap_or_else(|| panic!("{}: no [lib] name", dir.display()));
+        let name =
+            lib_name(&manifest).unwrap_or_else(|| panic!("{}: no [lib] name", dir.display()));
         assert!(
             manifest.contains("crate-type = [\"cdylib\"]"),
             "{}: not a cdylib",
@@ -58,7 +58,11 @@ fn every_registered_fmu_has_a_committed_model_description_and_no_other_exists() 
         .filter(|p| p.extension().is_some_and(|x| x == "xml"))
         .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
         .collect();
-    assert_eq!(committed, registered(), "modelDescription/*.xml against the registry");
+    assert_eq!(
+        committed,
+        registered(),
+        "modelDescription/*.xml against the registry"
+    );
 }
 
 #[test]

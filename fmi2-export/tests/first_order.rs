@@ -28,11 +28,13 @@ fn y(inst: &mut Instance<FirstOrder>) -> f64 {
 #[test]
 fn steps_follow_the_closed_form_of_the_lag() {
     let mut inst = Instance::<FirstOrder>::in_process("lag");
-    inst.set(BaseType::Real, &[T], |_| Value::Real(0.05)).unwrap();
+    inst.set(BaseType::Real, &[T], |_| Value::Real(0.05))
+        .unwrap();
     inst.setup_experiment(None, 0.0, None).unwrap();
     inst.enter_initialization_mode().unwrap();
     inst.exit_initialization_mode().unwrap();
-    inst.set(BaseType::Real, &[U], |_| Value::Real(2.0)).unwrap();
+    inst.set(BaseType::Real, &[U], |_| Value::Real(2.0))
+        .unwrap();
     let h = 1e-3;
     for k in 0..200 {
         inst.do_step(k as f64 * h, h).unwrap();

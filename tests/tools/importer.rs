@@ -30,7 +30,10 @@ fn logged() -> String {
 
 fn fmu() -> Fmi2Import {
     let _ = log::set_logger(&LOG).map(|()| log::set_max_level(log::LevelFilter::Trace));
-    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../dist/HydraulicActuator.fmu"));
+    let path = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../dist/HydraulicActuator.fmu"
+    ));
     assert!(
         path.exists(),
         "{} missing: run scripts/build.sh",

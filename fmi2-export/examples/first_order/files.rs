@@ -30,11 +30,18 @@ fn main() -> ExitCode {
         return ExitCode::FAILURE;
     }
     let out = Path::new(out);
-    let binary = out.join("binaries/linux64").join(format!("{}.so", FirstOrder::NAME));
+    let binary = out
+        .join("binaries/linux64")
+        .join(format!("{}.so", FirstOrder::NAME));
     let written = std::fs::create_dir_all(binary.parent().unwrap())
         .and_then(|_| std::fs::create_dir_all(out.join("documentation")))
         .and_then(|_| std::fs::copy(library, &binary))
-        .and_then(|_| std::fs::write(out.join("modelDescription.xml"), model_description_xml::<FirstOrder>()))
+        .and_then(|_| {
+            std::fs::write(
+                out.join("modelDescription.xml"),
+                model_description_xml::<FirstOrder>(),
+            )
+        })
         .and_then(|_| {
             std::fs::write(
                 out.join("documentation/index.html"),
