@@ -12,7 +12,9 @@ use actuator_fmus::fmi2::abi;
 use actuator_fmus::fmi2::instance::Value;
 use actuator_fmus::fmi2::{BaseType, Causality, FmuModel, Instance, Kind};
 use actuator_fmus::fmi_sys::fmi2::*;
-use actuator_fmus::models::{for_each_fmu, FmuVisitor, HydraulicActuator, HydraulicForceController};
+use actuator_fmus::models::{
+    for_each_fmu, FmuVisitor, HydraulicActuator, HydraulicForceController,
+};
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
 
 fn real_vrs<M: FmuModel>(causality: Causality) -> Vec<u32> {
@@ -194,12 +196,12 @@ fn e2_steps((mut ctrl, mut plant): Pair) -> f64 {
 /// still benchmarked, with its first input driven by +-1.
 fn amplitude(name: &str) -> f64 {
     match name {
-        "HydraulicActuator" => 0.1,           // valve command
-        "ElectricActuator" => 5.0,            // V
-        "SeaPlant" => 0.5,                    // A
-        "SeaImpedanceController" => 0.1,      // rad
+        "HydraulicActuator" => 0.1,          // valve command
+        "ElectricActuator" => 5.0,           // V
+        "SeaPlant" => 0.5,                   // A
+        "SeaImpedanceController" => 0.1,     // rad
         "HydraulicForceController" => 100.0, // N
-        "ElectricTorqueController" => 1.0,    // N.m
+        "ElectricTorqueController" => 1.0,   // N.m
         _ => 1.0,
     }
 }
