@@ -718,10 +718,9 @@ fn check_value<M>(var: &Variable<M>, value: Value, function: &str) -> CallResult
             }
             if min.is_some_and(|lo| v < lo) || max.is_some_and(|hi| v > hi) {
                 return bad(format!(
-                    "{v} {} is outside the physical range [{}, {}]",
+                    "{v} {} is outside the physical range: it must be {}",
                     unit.name,
-                    min.map_or("-inf".into(), |x| x.to_string()),
-                    max.map_or("inf".into(), |x| x.to_string())
+                    crate::variables::range_text(*min, *max).unwrap_or_default()
                 ));
             }
             Ok(())

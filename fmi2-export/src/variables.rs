@@ -74,7 +74,7 @@ pub fn format_real(v: f64) -> String {
     }
 }
 
-/// A Real range as a reader wants it: `> 0`, `>= 0`, `[a, b]`, `(0, b]`.
+/// A Real range as a reader wants it: `> 0`, `>= 0`, `in [a, b]`, `in (0, b]`.
 pub fn range_text(min: Option<f64>, max: Option<f64>) -> Option<String> {
     let lo = |x: f64| {
         if x == POSITIVE_MIN {
@@ -88,7 +88,7 @@ pub fn range_text(min: Option<f64>, max: Option<f64>) -> Option<String> {
         (Some(x), None) if x == POSITIVE_MIN => Some("> 0".into()),
         (Some(x), None) => Some(format!(">= {}", format_real(x))),
         (None, Some(y)) => Some(format!("<= {}", format_real(y))),
-        (Some(x), Some(y)) => Some(format!("{}, {}]", lo(x), format_real(y))),
+        (Some(x), Some(y)) => Some(format!("in {}, {}]", lo(x), format_real(y))),
     }
 }
 
@@ -103,6 +103,10 @@ pub struct Variable<M> {
     /// Chosen by a discrete search over the parameters (auto-tuned gains):
     /// its initial value depends on every parameter (see [`Self::searched`]).
     pub searched: bool,
+    /// The inputs (by name) an output depends on directly: its getter reads
+    /// them, so setting one changes the output without a step (see
+    /// [`Self::feedthrough`]). Empty for every other variable.
+    pub feedthrough: &'static [&'static str],
 }
 
 /// FMI base type of a variable, as get/set functions see it.
@@ -135,6 +139,7 @@ impl<M> Variable<M> {
             description: "",
             kind,
             searched: false,
+            feedthrough: &[],
         }
     }
 
@@ -270,6 +275,14 @@ impl<M> Variable<M> {
     /// unknown then lists every parameter.
     pub const fn searched(mut self) -> Self {
         self.searched = true;
+        self
+    }
+
+    /// An output computed from these inputs at fmi2GetXXX (direct
+    /// feedthrough): `<ModelStructure><Outputs>` lists them as its
+    /// dependencies. Outputs that declare none depend on no input directly.
+    pub const fn feedthrough(mut self, inputs: &'static [&'static str]) -> Self {
+        self.feedthrough = inputs;
         self
     }
 

@@ -250,12 +250,13 @@ fn errors_are_one_clear_line_with_a_non_zero_exit() {
             ],
         ),
         (
+            // A declared range: refused when set, before initialisation.
             &[ssp, "--set", "plant.joint_inertia=0"],
             &[
                 "plant (SeaPlant)",
-                "fmi2ExitInitializationMode",
+                "fmi2SetReal",
                 "joint_inertia",
-                "must be positive",
+                "it must be > 0",
             ],
         ),
         (
