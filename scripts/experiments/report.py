@@ -167,6 +167,22 @@ EXPERIMENTS = [
     },
 ]
 
+# Not an experiment of the papers: a design study over two parameters from
+# `actuator-fmus sweep` (scripts/experiments/design_study.py), shown when
+# its files are there.
+DESIGN_STUDY = {
+    "figure": "design_study.png",
+    "summary": "design_study.txt",
+    "data": ["design_study_e2.csv", "design_study_sea.csv"],
+}
+
+# Not an experiment of the papers either: HydraulicActuator's datasheet curves
+# (scripts/experiments/hydraulic_characterisation.py), shown when its files are there.
+CHARACTERISATION = {
+    "figure": "hydraulic_characterisation.png",
+    "data": ["hydraulic_characterisation.csv"],
+}
+
 LINE = re.compile(r"^(E[1-8])\b")
 
 
@@ -301,6 +317,54 @@ def section(exp: dict, report: Path, criteria: dict[str, list[dict]]) -> str:
 </section>"""
 
 
+def design_study_html(report: Path) -> str:
+    d = DESIGN_STUDY
+    if not (report / d["figure"]).exists():
+        return ""
+    summary = (report / d["summary"]).read_text() if (report / d["summary"]).exists() else ""
+    data = "".join(f'<li><a href="{f}">{f}</a></li>' for f in d["data"] if (report / f).exists())
+    return f"""
+<section id="design-study">
+<h2>Design study: step metrics over two parameters <span class="small">(actuator-fmus sweep)</span></h2>
+<p>Each map is one <code>actuator-fmus sweep</code> of the packaged system over a grid of two parameters, one
+simulation per design (0.3 s or 0.5 s at a 0.1 ms step) on this machine's threads, with the metric computed from the
+recorded signals; designs an FMU refuses (no PID design for over-compensation, no critically damped gains below
+about 9.5 Hz) are error rows of the CSV, grey on the map. The title of each map gives the number of designs and the
+wall time of its sweep; the lines below give the commands and the runner's own timing (where a design's time goes).</p>
+<figure><a href="{d['figure']}"><img src="{d['figure']}" alt="design study maps"></a>
+<figcaption>Left: E2 loop, 2 % settling time of the 100 N force step over compensation gain x plant load mass (the
+controller's load model stays at 50 kg). Right: SEA loop, overshoot of the 0.1 rad step over f<sub>n</sub> x GS.
+(<code>{d['figure']}</code>)</figcaption></figure>
+<p><b>Data</b></p><ul class="data">{data}</ul>
+<pre class="crit">{html.escape(summary)}</pre>
+</section>"""
+
+
+def characterisation_html(report: Path) -> str:
+    c = CHARACTERISATION
+    if not (report / c["figure"]).exists():
+        return ""
+    crit = report / "criteria.txt"
+    lines = [l for l in (crit.read_text() if crit.exists() else "").splitlines() if l.startswith("characterisation:")]
+    data = "".join(f'<li><a href="{f}">{f}</a></li>' for f in c["data"] if (report / f).exists())
+    return f"""
+<section id="hydraulic-characterisation">
+<h2>HydraulicActuator for hydraulics engineers: datasheet curves <span class="small">(co-simulated)</span></h2>
+<p>The curves a servo-valve datasheet or a Simscape block page shows, each computed by co-simulating
+<code>dist/HydraulicActuator.fmu</code> with fmpy, defaults unless stated (docs/model-reference.md, HydraulicActuator).
+Flow gain: steady flow into the cylinder versus valve command, free piston, against 0, 500 and 1000 N. Pressure gain and
+internal leakage: the piston held (ports blocked), load pressure p<sub>a</sub> - p<sub>b</sub> and supply flow versus
+command, critically centred and with underlap 0.005 and 0.02. Stribeck curve: friction force versus velocity along a slow
+command ramp through zero (underlap 0.5, the hydraulic force at null balanced), beside the documented law. Relief
+characteristic: a dead-headed chamber's pressure versus the flow its relief valve passes, beside p<sub>cr</sub> + Q/K<sub>r</sub>.
+Stiffness over the stroke: pure oil and 1 % entrained air, at the default start pressures and at p<sub>b</sub> = 10 bar.</p>
+<figure><a href="{c['figure']}"><img src="{c['figure']}" alt="HydraulicActuator characterisation"></a>
+<figcaption>HydraulicActuator characterisation (<code>{c['figure']}</code>)</figcaption></figure>
+<p><b>Data</b></p><ul class="data">{data}</ul>
+<pre class="crit">{html.escape(chr(10).join(lines))}</pre>
+</section>"""
+
+
 def main(report_dir: str = "report") -> Path:
     report = Path(report_dir)
     crit_file = report / "criteria.txt"
@@ -309,7 +373,8 @@ def main(report_dir: str = "report") -> Path:
         f'<tr><td><a href="#{e["id"]}">{e["id"]}</a></td><td>{e["title"]}</td><td>{e["paper"]}</td>'
         f'<td><span class="badge {verdict(criteria.get(e["id"], []))}">{verdict(criteria.get(e["id"], []))}</span></td></tr>'
         for e in EXPERIMENTS)
-    referenced = {png for e in EXPERIMENTS for png, _ in e["figures"]}
+    referenced = ({png for e in EXPERIMENTS for png, _ in e["figures"]} | {DESIGN_STUDY["figure"]}
+                  | {CHARACTERISATION["figure"]})
     extra = sorted(p.name for p in report.glob("*.png") if p.name not in referenced)
     extra_html = "" if not extra else "<h2>Other figures</h2>" + "".join(
         f'<figure><img src="{p}" alt="{p}"><figcaption>{p}</figcaption></figure>' for p in extra)
@@ -329,6 +394,8 @@ in words with the numbers they print. <span id="img-status">figure check runs wh
 print: <i>holds</i> when every criterion line of the experiment says it holds, <i>partly</i> otherwise, <i>FAILS</i>
 when one says so. Notes (<q>E7 note</q>) compare with the paper's text beyond the acceptance criterion.</p>
 {''.join(section(e, report, criteria) for e in EXPERIMENTS)}
+{design_study_html(report)}
+{characterisation_html(report)}
 {extra_html}
 {IMG_CHECK}
 </body></html>

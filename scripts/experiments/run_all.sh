@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Run every experiment of docs/model-reference.md (E1-E8) into OUT_DIR (default report/),
 # keeping the criterion lines the scripts print in OUT_DIR/criteria.txt,
-# then write OUT_DIR/index.html. Needs scripts/build.sh to have run.
+# then the design study (two sweeps of 1200 designs, a few seconds), then
+# write OUT_DIR/index.html. Needs scripts/build.sh to have run.
 # scripts/main.sh runs it on report/; tests/python/test_report.py on a
-# temporary folder.
+# temporary folder, where the design study runs small (8 x 6 designs per
+# map: pytest sets PYTEST_CURRENT_TEST; DESIGN_STUDY=full|small chooses).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 out=${1:-report}
@@ -13,7 +15,11 @@ crit="$out/criteria.txt"
 py=.venv/bin/python
 run() { PYTHONUNBUFFERED=1 "$py" "$@" | tee -a "$crit"; }
 run scripts/experiments/e1_stiffness.py dist/HydraulicActuator.fmu "$out"
+# Not an experiment of the papers: HydraulicActuator's datasheet curves (a few seconds).
+run scripts/experiments/hydraulic_characterisation.py dist/HydraulicActuator.fmu "$out"
 run scripts/experiments/sea_figures.py target/release/actuator-fmus "$out"
 run scripts/experiments/sea_cosim_figures.py dist "$out"
 run scripts/experiments/seed000_figures.py target/release/actuator-fmus dist "$out"
+if [ -n "${PYTEST_CURRENT_TEST:-}" ]; then size=${DESIGN_STUDY:-small}; else size=${DESIGN_STUDY:-full}; fi
+run scripts/experiments/design_study.py target/release/actuator-fmus dist "$out" --size "$size"
 "$py" scripts/experiments/report.py "$out"

@@ -1,21 +1,36 @@
-"""The `actuator-fmus sweep` grid on a Dask cluster.
+"""`actuator-fmus sweep` on a Dask cluster: the same CSV, byte for byte.
 
-Each Dask task runs one chunk of grid points (one compensation_gain, a slice
-of load masses) by calling our runner (`actuator-fmus sweep --threads 1`) in
-the worker, and returns its CSV rows; the client puts them back in grid order
-(gains outer, masses inner), so the output is the same CSV as the thread
-sweep's. A LocalCluster is started unless --scheduler gives the address of a
-running one (the workers must then see the same binary: --runner).
+The client asks a worker for the design list (`sweep ... --list`), splits
+it into contiguous chunks of designs (guided: each about half the remaining
+designs shared among the workers, so that the last ones are small and the
+workers finish together; in whole levels of a grid's outermost variable
+while chunks are larger than that, so a chunk repeats few initialisations),
+and each Dask task runs our runner on one chunk in its worker (`actuator-fmus sweep ... --range START:END
+--threads 1`: the worker's process loads the system once and runs the
+chunk's designs on the same FMU instances). The client keeps the header of
+the first chunk and concatenates the rows in design order, which is the
+thread sweep's output exactly (designs are independent and every number is
+printed in the shortest text that reads back to the same double).
 
-    .venv/bin/python scripts/perf/dask_sweep.py --gains 0,0.5,1 --masses 25,50,100
-    .venv/bin/python scripts/perf/dask_sweep.py --scheduler tcp://10.0.0.5:8786 ...
-    .venv/bin/python scripts/perf/dask_sweep.py --throughput 1000   # 1 vs 2 workers
+Options for this script come first, then the sweep's own arguments as
+`actuator-fmus sweep` takes them (the system file first):
+
+    .venv/bin/python scripts/perf/dask_sweep.py [--workers 2] [--out F.csv] \\
+        dist/HydraulicForceLoop.ssp --vary ctrl.compensation_gain=0:1:40 \\
+        --vary plant.load_mass=25:100:25 --metric 'settling_time(plant.force,reference.signal)'
+
+A LocalCluster of --workers single-threaded worker processes is started
+unless --scheduler gives the address of a running scheduler, whose workers
+must see the runner (--runner, default target/release/actuator-fmus) and
+the system file at the paths given (README: "Sweeps on a Dask cluster").
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import os
+import re
 import subprocess
 import sys
 import time
@@ -25,102 +40,117 @@ ROOT = Path(__file__).resolve().parents[2]
 RUNNER = os.environ.get("ACTUATOR_FMUS", str(ROOT / "target" / "release" / "actuator-fmus"))
 
 
-def fmt(x: float) -> str:
-    return repr(float(x))
+def _run(cmd: list[str]) -> subprocess.CompletedProcess:
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        lines = r.stderr.strip().splitlines() or [f"exit status {r.returncode}"]
+        raise RuntimeError(f"{' '.join(cmd[:3])} ...: {lines[-1]}")
+    return r
 
 
-def run_chunk(runner: str, gain: float, masses: list[float], opts: list[str]) -> list[str]:
-    """One task: our runner on one gain and a few masses, in the worker."""
-    cmd = [runner, "sweep", "--threads", "1", "--gains", fmt(gain),
-           "--masses", ",".join(fmt(m) for m in masses), *opts]
-    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
-    return out.splitlines()[1:]
+def count_designs(runner: str, sweep_args: list[str]) -> tuple[int, int]:
+    """(designs, designs per level of the outermost grid variable) of the
+    sweep arguments (in a worker)."""
+    r = _run([runner, "sweep", *sweep_args, "--list"])
+    m = re.search(r"in blocks of (\d+)", r.stderr)
+    return len(r.stdout.splitlines()) - 1, int(m.group(1)) if m else 1
 
 
-def sweep(client, gains, masses, opts, runner=RUNNER, chunk=25) -> list[str]:
-    """CSV lines (header first) of every grid point, in grid order."""
-    futures = []
-    for g in gains:
-        for i in range(0, len(masses), chunk):
-            futures.append(client.submit(run_chunk, runner, g, masses[i:i + chunk], opts, pure=False))
-    header = "compensation_gain,load_mass,settling_time,overshoot,final_force,stable,settled"
-    rows = [header]
-    for rows_of_chunk in client.gather(futures):
-        rows.extend(rows_of_chunk)
-    return rows
+def run_chunk(runner: str, sweep_args: list[str], start: int, end: int, threads: int = 1) -> str:
+    """One task: designs start..end by our runner, in the worker; its CSV."""
+    return _run([runner, "sweep", *sweep_args, "--range", f"{start}:{end}", "--threads", str(threads)]).stdout
 
 
-def options(a) -> list[str]:
-    opts = ["--stop", fmt(a.stop), "--step", fmt(a.step), "--amplitude", fmt(a.amplitude)]
-    return opts + (["--match-mass"] if a.match_mass else [])
+def chunks(n: int, size: int) -> list[tuple[int, int]]:
+    """Chunks of `size` designs."""
+    return [(a, min(a + size, n)) for a in range(0, n, size)]
 
 
-def floats(text: str) -> list[float]:
-    return [float(x) for x in text.split(",") if x.strip()]
+def guided_chunks(n: int, workers: int, block: int = 1) -> list[tuple[int, int]]:
+    """Chunks of about half the remaining designs shared among the workers,
+    at least n / (16 workers), rounded up to whole blocks while larger."""
+    smallest = max(1, math.ceil(n / (16 * workers)))
+    out, a = [], 0
+    while a < n:
+        size = max(smallest, math.ceil((n - a) / (2 * workers)))
+        if size > block:
+            size = math.ceil(size / block) * block
+        out.append((a, min(n, a + size)))
+        a = out[-1][1]
+    return out
 
 
-def throughput(runs: int, stop: float, runner: str) -> None:
-    """Runs per second with 1 and 2 single-threaded workers (LocalCluster)."""
-    from dask.distributed import Client, LocalCluster
+def sweep(client, sweep_args: list[str], runner: str = RUNNER, chunk: int | None = None,
+          threads: int = 1) -> str:
+    """The sweep's CSV text, computed on the cluster of `client`."""
+    if __name__ != "__main__":
+        # Imported (tests, the benchmark): send the task functions by value,
+        # so that workers elsewhere need not import this file.
+        import cloudpickle
 
-    n_g = 40
-    gains = [i / (n_g - 1) for i in range(n_g)]
-    masses = [25.0 + 75.0 * j / (runs // n_g - 1) for j in range(runs // n_g)]
-    opts = ["--stop", fmt(stop)]
-    t0 = time.perf_counter()
-    subprocess.run([runner, "sweep", "--threads", "2", "--gains", ",".join(map(fmt, gains)),
-                    "--masses", ",".join(map(fmt, masses)), *opts], check=True, capture_output=True)
-    wall_threads = time.perf_counter() - t0
-    print(f"thread sweep (2 threads, one process): {len(gains) * len(masses)} runs of {stop} s "
-          f"in {wall_threads:.2f} s = {len(gains) * len(masses) / wall_threads:.0f} runs/s")
-    for workers in (1, 2):
-        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                          dashboard_address=None) as cluster, Client(cluster) as client:
-            client.submit(lambda: 0).result()  # workers up
-            t0 = time.perf_counter()
-            rows = sweep(client, gains, masses, opts, runner)
-            wall = time.perf_counter() - t0
-        n = len(rows) - 1
-        print(f"dask, {workers} worker(s): {n} runs of {stop} s in {wall:.2f} s = {n / wall:.0f} runs/s")
+        cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    n, block = client.submit(count_designs, runner, sweep_args, pure=False).result()
+    if n == 0:
+        raise RuntimeError("the sweep has no designs")
+    if chunk is None:
+        workers = max(1, len(client.scheduler_info()["workers"]))
+        parts = guided_chunks(n, workers, block)
+    else:
+        parts = chunks(n, max(1, chunk))
+    futures = [client.submit(run_chunk, runner, sweep_args, a, b, threads, pure=False) for a, b in parts]
+    parts = client.gather(futures)
+    header, _, _ = parts[0].partition("\n")
+    return header + "\n" + "".join(p.partition("\n")[2] for p in parts)
+
+
+def absolute_system(sweep_args: list[str]) -> list[str]:
+    """The system file (the first argument) as an absolute path when it
+    exists here, so that workers with another working directory find it."""
+    if sweep_args and not sweep_args[0].startswith("-") and Path(sweep_args[0]).exists():
+        return [str(Path(sweep_args[0]).resolve()), *sweep_args[1:]]
+    return sweep_args
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--gains", type=floats, default=[0.0, 0.5, 1.0])
-    p.add_argument("--masses", type=floats, default=[25.0, 50.0, 100.0])
-    p.add_argument("--match-mass", action="store_true")
-    p.add_argument("--amplitude", type=float, default=100.0)
-    p.add_argument("--stop", type=float, default=0.3)
-    p.add_argument("--step", type=float, default=1e-4)
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
+                                usage="%(prog)s [options] SYSTEM.ssp|FMU.fmu SWEEP-ARGUMENTS...")
     p.add_argument("--scheduler", help="address of a running Dask scheduler (default: a LocalCluster)")
-    p.add_argument("--workers", type=int, default=2, help="LocalCluster workers")
-    p.add_argument("--runner", default=RUNNER, help="actuator-fmus binary as the workers see it")
+    p.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (one thread each)")
+    p.add_argument("--chunk", type=int, help="designs per task (default: guided, see above)")
+    p.add_argument("--task-threads", type=int, default=1, help="runner threads per task (--threads)")
+    p.add_argument("--runner", default=RUNNER, help="the actuator-fmus binary as the workers see it")
     p.add_argument("--out", help="CSV file (default: standard output)")
-    p.add_argument("--throughput", type=int, metavar="RUNS",
-                   help="measure runs/s for 1 and 2 workers on RUNS short runs (--stop, default 0.05 s)")
+    p.add_argument("sweep", nargs=argparse.REMAINDER, help="arguments of actuator-fmus sweep")
     a = p.parse_args(argv)
-    if a.throughput:
-        throughput(a.throughput, a.stop if a.stop != 0.3 else 0.05, a.runner)
-        return 0
+    if not a.sweep:
+        p.error("give the sweep's arguments: SYSTEM.ssp --vary ... --metric ...")
+    if any(x in a.sweep for x in ("--range", "--threads", "--out", "--list")):
+        p.error("--range, --threads, --out and --list of the sweep are this script's to set")
     from dask.distributed import Client, LocalCluster
 
+    args = absolute_system(a.sweep)
+    cluster = None
     if a.scheduler:
         client = Client(a.scheduler)
-        cluster = None
     else:
         cluster = LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True, dashboard_address=None)
         client = Client(cluster)
     try:
-        rows = sweep(client, a.gains, a.masses, options(a), a.runner)
+        t0 = time.perf_counter()
+        text = sweep(client, args, a.runner, a.chunk, a.task_threads)
+        wall = time.perf_counter() - t0
+        workers = len(client.scheduler_info()["workers"])
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
-    text = "\n".join(rows) + "\n"
     if a.out:
         Path(a.out).write_text(text)
     else:
         sys.stdout.write(text)
+    n = text.count("\n") - 1
+    print(f"dask sweep: {n} designs on {workers} worker(s) in {wall:.2f} s = {n / wall:.1f} designs/s",
+          file=sys.stderr)
     return 0
 
 

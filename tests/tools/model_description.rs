@@ -73,14 +73,22 @@ fn check_model<M: FmuModel>() {
     let names: std::collections::HashSet<_> = vars.iter().map(|v| v.name).collect();
     assert_eq!(names.len(), vars.len());
     assert_eq!(md.model_variables.variables.len(), vars.len());
-    // Every output is listed in <Outputs>, in order.
+    // Every output is listed in <Outputs>, in order, depending directly on
+    // the inputs it declares as feedthrough (most on none).
     let outputs: Vec<usize> = (0..vars.len())
         .filter(|&i| vars[i].causality == Causality::Output)
-        .map(|i| i + 1)
         .collect();
     assert!(xml.contains("<Outputs>"));
     for i in outputs {
-        assert!(xml.contains(&format!("<Unknown index=\"{i}\" dependencies=\"\"/>")));
+        let deps: Vec<String> = fmi2_export::model_description::feedthrough_indices(vars, i)
+            .iter()
+            .map(|k| (k + 1).to_string())
+            .collect();
+        assert!(xml.contains(&format!(
+            "<Unknown index=\"{}\" dependencies=\"{}\"/>",
+            i + 1,
+            deps.join(" ")
+        )));
     }
 }
 
@@ -128,7 +136,9 @@ fn hydraulic_actuator_description_is_consistent() {
 
 #[test]
 fn initial_pressure_a_depends_on_what_alpha_and_pb_depend_on() {
-    // pressure_a_start = alpha * pressure_b_start: diameters and p_b0 only.
+    // pressure_a_start = alpha * pressure_b_start: diameters and p_b0, and
+    // start_in_equilibrium, which replaces it by (A_b p_b0 - F_ext(0)) / A_a
+    // (seen at the generic point, where external_force is not 0).
     let vars = HydraulicActuator::variables();
     let idx = |n: &str| vars.iter().position(|v| v.name == n).unwrap();
     let deps = fmi2_export::model_description::initial_dependencies::<HydraulicActuator>();
@@ -140,6 +150,7 @@ fn initial_pressure_a_depends_on_what_alpha_and_pb_depend_on() {
         idx("piston_diameter"),
         idx("rod_diameter"),
         idx("pressure_b_start"),
+        idx("start_in_equilibrium"),
     ];
     want.sort();
     assert_eq!(d, &want);

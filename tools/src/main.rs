@@ -1,5 +1,5 @@
 //! Command-line tool: generate model descriptions, package the FMUs and the
-//! SSP systems, co-simulate them (`run`), and print the SEA analyses of seed 002 (`table1`, `gain-scale`, `sea-bode`,
+//! SSP systems, co-simulate them (`run`) and sweep designs over them (`sweep`), and print the SEA analyses of seed 002 (`table1`, `gain-scale`, `sea-bode`,
 //! `sea-impedance`, `sea-delays`).
 
 mod cli_sea;
@@ -54,7 +54,7 @@ enum Command {
     Fig8Poles(cli_seed000::Fig8Args),
     /// Co-simulate a system (.ssp) or one FMU (.fmu) with a fixed-step master; CSV of chosen variables.
     Run(runner::RunArgs),
-    /// N independent E2 closed loops over compensation_gain x load_mass in parallel threads; one CSV summary row per run.
+    /// Design study of a system (.ssp) or FMU (.fmu): a grid or Latin hypercube of parameter values, metrics of the recorded signals, one CSV row per design, in parallel threads.
     Sweep(runner::sweep::SweepArgs),
     /// Table I of seed 002: critically damped SEA gains and phase margins next to the paper's.
     Table1(cli_sea::Table1Args),

@@ -1,8 +1,29 @@
 //! SystemStructure.ssd from a checked [`SystemSpec`]: connectors with kind,
 //! type and unit, inline parameter values (ssv), connections, units,
-//! enumerations and the default experiment with the master's step.
+//! enumerations and the default experiment with the master's step; and the
+//! same parameter values as one stand-alone SSV parameter set.
+//!
+//! Written so that every master we know loads the file unchanged (each
+//! choice keeps the meaning of the plain SSP 1.0 construct it replaces):
+//!
+//! * Enumeration parameter values are written as `ssv:Integer` with the
+//!   item's value (its name in the parameter's description): FMI 2.0 sets
+//!   an enumeration through fmi2SetInteger with that value, so a master
+//!   that sets it does exactly what `ssv:Enumeration` asks; libcosim's SSP
+//!   parser aborts the process on `ssv:Enumeration` (and on
+//!   `ssc:Enumeration` connectors). libcosim ignores FMI 2.0 enumeration
+//!   variables altogether (it warns and skips the binding), so in libcosim
+//!   an enumeration keeps its start value: our systems bind enumerations
+//!   to their start values only.
+//! * The step is an `osp:FixedStepAlgorithm` annotation of the default
+//!   experiment, where libcosim reads it (our runner reads it too).
+//! * Connectors are the outputs and the connected inputs: fmpy's
+//!   `simulate_ssp` wires an unconnected input connector to the previous
+//!   connector's source (its connection lookup keeps the last match), so a
+//!   declared but unconnected input would be driven there. An unconnected
+//!   input keeps its start value, or a parameter binding's, either way.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 
 use anyhow::Result;
 
@@ -19,10 +40,11 @@ impl SystemSpec {
         let units = self.connector_units()?;
         let mut used_units = BTreeMap::new();
         let mut used_enums = BTreeMap::new();
+        let connected: HashSet<&str> = self.connections.iter().map(|(_, to)| *to).collect();
         let components = self
             .components
             .iter()
-            .map(|c| component_xml(c, &units, &mut used_units, &mut used_enums))
+            .map(|c| component_xml(c, &units, &connected, &mut used_units, &mut used_enums))
             .collect();
         let connections = self
             .connections
@@ -64,16 +86,49 @@ impl SystemSpec {
                 stop_time: format_real(self.stop_time),
                 annotations: x::Annotations {
                     annotation: x::Annotation {
-                        kind: x::MASTER_ANNOTATION,
-                        master: x::FixedStepMaster {
-                            step_size: format_real(self.step_size),
-                            description: "fixed-step master; actuator-fmus run uses this step unless --step is given",
+                        kind: x::OSP_ANNOTATION,
+                        ns_osp: x::NS_OSP,
+                        algorithm: x::Algorithm {
+                            fixed_step: x::FixedStepAlgorithm {
+                                base_step_size: format_real(self.step_size),
+                            },
                         },
                     },
                 },
             },
         };
         Ok(x::to_xml(&ssd))
+    }
+
+    /// Every component's parameter values as one SSV parameter set, named
+    /// component.variable (the archive's resources/parameters.ssv).
+    pub fn ssv_xml(&self) -> Result<String> {
+        self.check()?;
+        let mut units = BTreeMap::new();
+        let parameter = self
+            .components
+            .iter()
+            .flat_map(|c| {
+                c.parameters
+                    .iter()
+                    .map(|(name, value)| parameter_xml(c, name, value, true, &mut units))
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        let ssv = x::SsvFile {
+            ns_ssc: x::NS_SSC,
+            ns_ssv: x::NS_SSV,
+            version: "1.0",
+            name: self.name.into(),
+            description: format!(
+                "Parameter values of {} (the same as its inline parameter bindings), named component.variable",
+                self.name
+            ),
+            generation_tool: format!("actuator-fmus {}", env!("CARGO_PKG_VERSION")),
+            parameters: x::Parameters { parameter },
+            units: units_xml(units.values().copied()),
+        };
+        Ok(x::to_xml(&ssv))
     }
 }
 
@@ -84,14 +139,20 @@ fn split(path: &str) -> (&str, &str) {
 fn component_xml(
     c: &ComponentSpec,
     units: &HashMap<String, Option<&'static Unit>>,
+    connected: &HashSet<&str>,
     used_units: &mut BTreeMap<&'static str, &'static Unit>,
     used_enums: &mut BTreeMap<&'static str, &'static Enumeration>,
 ) -> x::Component {
-    // Inputs and outputs are the connectors; parameters are set by bindings.
+    // Outputs and connected inputs are the connectors; parameters are set
+    // by bindings.
     let connector = c
         .ports
         .iter()
-        .filter(|p| matches!(p.causality, Causality::Input | Causality::Output))
+        .filter(|p| match p.causality {
+            Causality::Output => true,
+            Causality::Input => connected.contains(format!("{}.{}", c.name, p.name).as_str()),
+            _ => false,
+        })
         .map(|p| {
             let mut k = x::Connector {
                 name: p.name.into(),
@@ -139,42 +200,63 @@ fn component_xml(
     }
 }
 
+/// One parameter value; `qualified`: named component.variable (SSV file).
+fn parameter_xml(
+    c: &ComponentSpec,
+    name: &str,
+    value: &ParameterValue,
+    qualified: bool,
+    units: &mut BTreeMap<&'static str, &'static Unit>,
+) -> x::Parameter {
+    let port = c.ports.iter().find(|p| p.name == name);
+    let mut p = x::Parameter {
+        name: if qualified {
+            format!("{}.{name}", c.name)
+        } else {
+            name.into()
+        },
+        ..Default::default()
+    };
+    let text = |v: String| Some(x::Value { value: v });
+    match *value {
+        ParameterValue::Real(v) => {
+            let unit = port.and_then(|p| match p.ty {
+                PortType::Real(u) => u,
+                _ => None,
+            });
+            if let Some(u) = unit {
+                units.insert(u.name, u);
+            }
+            p.real = Some(x::RealValue {
+                // Shortest text that reads back as the same f64.
+                value: format_real(v),
+                unit: unit.map(|u| u.name.into()),
+            });
+        }
+        ParameterValue::Integer(v) => p.integer = text(v.to_string()),
+        ParameterValue::Boolean(v) => p.boolean = text(v.to_string()),
+        ParameterValue::Enumeration(item) => {
+            // The item's value, as fmi2SetInteger takes it (see the module doc).
+            let e = port.and_then(|p| match p.ty {
+                PortType::Enumeration(e) => Some(e),
+                _ => None,
+            });
+            let found = e.and_then(|e| e.items.iter().find(|i| i.0 == item).map(|i| (e, i.1)));
+            if let Some((e, v)) = found {
+                p.integer = text(v.to_string());
+                p.description = Some(format!("{} item {item}", e.name));
+            }
+        }
+    }
+    p
+}
+
 fn parameter_bindings(c: &ComponentSpec) -> x::ParameterBindings {
     let mut units = BTreeMap::new();
     let parameter = c
         .parameters
         .iter()
-        .map(|(name, value)| {
-            let mut p = x::Parameter {
-                name: (*name).into(),
-                ..Default::default()
-            };
-            let text = |v: String| Some(x::Value { value: v });
-            match *value {
-                ParameterValue::Real(v) => {
-                    let unit = c
-                        .ports
-                        .iter()
-                        .find(|p| p.name == *name)
-                        .and_then(|p| match p.ty {
-                            PortType::Real(u) => u,
-                            _ => None,
-                        });
-                    if let Some(u) = unit {
-                        units.insert(u.name, u);
-                    }
-                    p.real = Some(x::RealValue {
-                        // Shortest text that reads back as the same f64.
-                        value: format_real(v),
-                        unit: unit.map(|u| u.name.into()),
-                    });
-                }
-                ParameterValue::Integer(v) => p.integer = text(v.to_string()),
-                ParameterValue::Boolean(v) => p.boolean = text(v.to_string()),
-                ParameterValue::Enumeration(v) => p.enumeration = text(v.to_string()),
-            }
-            p
-        })
+        .map(|(name, value)| parameter_xml(c, name, value, false, &mut units))
         .collect();
     x::ParameterBindings {
         binding: x::ParameterBinding {

@@ -7,9 +7,20 @@ pub const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 pub const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 pub const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
 
-/// Annotation type carrying the communication step and the master order
-/// (SSP 1.0 has no element for them).
+/// The Open Simulation Platform's annotations: libcosim takes the master's
+/// step from `osp:Algorithm/osp:FixedStepAlgorithm@baseStepSize` of the
+/// DefaultExperiment (SSP 1.0 has no element for it).
+pub const OSP_ANNOTATION: &str = "com.opensimulationplatform";
+pub const NS_OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
+
+/// The annotation type earlier versions of this project wrote the step in
+/// (`<FixedStepMaster stepSize=...>`); still read by the runner.
 pub const MASTER_ANNOTATION: &str = "actuator_fmus.FixedStepMaster";
+
+/// Where the archive carries the system's parameter values as one SSV
+/// parameter set (names component.variable), for masters that take a
+/// parameter set rather than the inline bindings (fmpy's simulate_ssp).
+pub const SSV_PATH: &str = "resources/parameters.ssv";
 
 #[derive(Serialize)]
 #[serde(rename = "ssd:SystemStructureDescription")]
@@ -162,6 +173,8 @@ pub struct Parameters {
 pub struct Parameter {
     #[serde(rename = "@name")]
     pub name: String,
+    #[serde(rename = "@description", skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
     #[serde(rename = "ssv:Real", skip_serializing_if = "Option::is_none")]
     pub real: Option<RealValue>,
     #[serde(rename = "ssv:Integer", skip_serializing_if = "Option::is_none")]
@@ -286,16 +299,46 @@ pub struct Annotations {
 pub struct Annotation {
     #[serde(rename = "@type")]
     pub kind: &'static str,
-    #[serde(rename = "FixedStepMaster")]
-    pub master: FixedStepMaster,
+    /// Declared here, not on the root: libcosim reads every attribute of
+    /// the root as is and the annotation's children by their prefix.
+    #[serde(rename = "@xmlns:osp")]
+    pub ns_osp: &'static str,
+    #[serde(rename = "osp:Algorithm")]
+    pub algorithm: Algorithm,
 }
 
 #[derive(Serialize)]
-pub struct FixedStepMaster {
-    #[serde(rename = "@stepSize")]
-    pub step_size: String,
+pub struct Algorithm {
+    #[serde(rename = "osp:FixedStepAlgorithm")]
+    pub fixed_step: FixedStepAlgorithm,
+}
+
+#[derive(Serialize)]
+pub struct FixedStepAlgorithm {
+    #[serde(rename = "@baseStepSize")]
+    pub base_step_size: String,
+}
+
+/// A stand-alone SSV file: one parameter set.
+#[derive(Serialize)]
+#[serde(rename = "ssv:ParameterSet")]
+pub struct SsvFile {
+    #[serde(rename = "@xmlns:ssc")]
+    pub ns_ssc: &'static str,
+    #[serde(rename = "@xmlns:ssv")]
+    pub ns_ssv: &'static str,
+    #[serde(rename = "@version")]
+    pub version: &'static str,
+    #[serde(rename = "@name")]
+    pub name: String,
     #[serde(rename = "@description")]
-    pub description: &'static str,
+    pub description: String,
+    #[serde(rename = "@generationTool")]
+    pub generation_tool: String,
+    #[serde(rename = "ssv:Parameters")]
+    pub parameters: Parameters,
+    #[serde(rename = "ssv:Units", skip_serializing_if = "Option::is_none")]
+    pub units: Option<Units>,
 }
 
 pub fn to_xml<T: Serialize>(value: &T) -> String {

@@ -1,7 +1,8 @@
 //! SSP 1.0 system files: a closed loop of this project's FMUs described once
 //! as a Rust value ([`SystemSpec`]: components with their FMU and parameter
 //! values, connections), checked against the FMUs' declarations, and written
-//! as `<System>.ssp` = SystemStructure.ssd + resources/<Fmu>.fmu.
+//! as `<System>.ssp` = SystemStructure.ssd + resources/<Fmu>.fmu, plus the
+//! parameter values as one SSV set, resources/parameters.ssv.
 
 use std::collections::HashMap;
 use std::io::Write;
@@ -9,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-pub use super::ssd_schema::MASTER_ANNOTATION;
+pub use super::ssd_schema::{MASTER_ANNOTATION, OSP_ANNOTATION, SSV_PATH};
 use actuator_fmus::fmi2::{Causality, Enumeration, FmuModel, Kind};
 use actuator_fmus::units::Unit;
 
@@ -276,6 +277,7 @@ fn check_parameter(c: &ComponentSpec, name: &str, value: &ParameterValue) -> Res
 /// Write `<out_dir>/<System>.ssp` from the FMUs already in `fmu_dir`.
 pub fn write_ssp(spec: &SystemSpec, fmu_dir: &Path, out_dir: &Path) -> Result<PathBuf> {
     let ssd = spec.ssd_xml()?;
+    let ssv = spec.ssv_xml()?;
     let path = out_dir.join(format!("{}.ssp", spec.name));
     let file = std::fs::File::create(&path)
         .with_context(|| format!("cannot create {}", path.display()))?;
@@ -285,6 +287,8 @@ pub fn write_ssp(spec: &SystemSpec, fmu_dir: &Path, out_dir: &Path) -> Result<Pa
         .unix_permissions(0o644);
     zip.start_file("SystemStructure.ssd", opts)?;
     zip.write_all(ssd.as_bytes())?;
+    zip.start_file(SSV_PATH, opts)?;
+    zip.write_all(ssv.as_bytes())?;
     let mut fmus: Vec<&str> = spec.components.iter().map(|c| c.fmu).collect();
     fmus.sort_unstable();
     fmus.dedup();

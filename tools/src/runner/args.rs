@@ -1,13 +1,14 @@
-//! Command-line arguments of `actuator-fmus run`.
+//! Command-line arguments of `actuator-fmus run` (and the simulation
+//! options `sweep` shares with it).
 
 use std::path::PathBuf;
 
-use super::master::Order;
+use super::inputs::Interpolation;
+use super::master::{FirstInputs, Order};
 
-#[derive(clap::Args)]
-pub struct RunArgs {
-    /// A system (SYSTEM.ssp) or a single FMU (FMU.fmu).
-    pub file: PathBuf,
+/// How to simulate: time span, step, master order, values and inputs.
+#[derive(clap::Args, Debug, Clone)]
+pub struct SimArgs {
     /// Stop time [s] (default: the file's DefaultExperiment).
     #[arg(long, allow_negative_numbers = true)]
     pub stop: Option<f64>,
@@ -19,6 +20,10 @@ pub struct RunArgs {
     /// (in the system's component order).
     #[arg(long, value_enum, default_value_t = Order::Jacobi)]
     pub order: Order,
+    /// What connected inputs hold in the first step: the initial values of
+    /// the outputs they are connected to, or zero (fmpy's simulate_ssp).
+    #[arg(long, value_enum, default_value_t = FirstInputs::Outputs)]
+    pub first_inputs: FirstInputs,
     /// Parameter or unconnected input value, after the file's own:
     /// component.variable=value (enumerations by item name or value).
     #[arg(
@@ -27,6 +32,23 @@ pub struct RunArgs {
         value_delimiter = ','
     )]
     pub set: Vec<String>,
+    /// Drive unconnected inputs from a CSV file: a `time` column [s],
+    /// strictly increasing and covering the run, then one column per input
+    /// named component.variable.
+    #[arg(long, value_name = "FILE.csv")]
+    pub input: Option<PathBuf>,
+    /// How --input values between two rows are taken: linear interpolation
+    /// or hold (the last row at or before the time).
+    #[arg(long, value_enum, default_value_t = Interpolation::Linear)]
+    pub interpolation: Interpolation,
+}
+
+#[derive(clap::Args)]
+pub struct RunArgs {
+    /// A system (SYSTEM.ssp) or a single FMU (FMU.fmu).
+    pub file: PathBuf,
+    #[command(flatten)]
+    pub sim: SimArgs,
     /// Variables to record, component.variable (default: every output).
     #[arg(long, value_name = "COMPONENT.VARIABLE,...", value_delimiter = ',')]
     pub record: Vec<String>,

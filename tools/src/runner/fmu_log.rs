@@ -1,10 +1,13 @@
 //! FMU log messages. The importer forwards every fmi2CallbackLogger call to
 //! the `log` crate with the instance name as target; errors are kept per
-//! instance so a failed call can say what the FMU said, warnings are shown.
+//! instance and thread (a sweep runs instances of the same name on several
+//! threads; an FMU logs from the thread that called it) so a failed call
+//! can say what the FMU said, warnings are shown.
 
 use std::sync::Mutex;
+use std::thread::ThreadId;
 
-struct Capture(Mutex<Vec<(String, String)>>);
+struct Capture(Mutex<Vec<(ThreadId, String, String)>>);
 
 static CAPTURE: Capture = Capture(Mutex::new(Vec::new()));
 
@@ -25,7 +28,7 @@ impl log::Log for Capture {
         match record.level() {
             log::Level::Error => {
                 if let Ok(mut v) = self.0.lock() {
-                    v.push((instance, message));
+                    v.push((std::thread::current().id(), instance, message));
                 }
             }
             log::Level::Warn => eprintln!("warning: {instance}: {message}"),
@@ -42,12 +45,25 @@ pub fn install() {
     log::set_max_level(log::LevelFilter::Warn);
 }
 
-/// The error messages `instance` logged since the last call, oldest first.
+/// The error messages `instance` logged on this thread since the last
+/// call, oldest first.
 pub fn take(instance: &str) -> Vec<String> {
     let Ok(mut v) = CAPTURE.0.lock() else {
         return Vec::new();
     };
-    let (mine, rest): (Vec<_>, Vec<_>) = v.drain(..).partition(|(i, _)| i == instance);
+    let me = std::thread::current().id();
+    let (mine, rest): (Vec<_>, Vec<_>) = v
+        .drain(..)
+        .partition(|(thread, i, _)| *thread == me && i == instance);
     *v = rest;
-    mine.into_iter().map(|(_, m)| m).collect()
+    mine.into_iter().map(|(_, _, m)| m).collect()
+}
+
+/// Forget what this thread's instances logged (before a new design, so
+/// that messages of an earlier failure are not attached to a later one).
+pub fn clear_thread() {
+    if let Ok(mut v) = CAPTURE.0.lock() {
+        let me = std::thread::current().id();
+        v.retain(|(thread, _, _)| *thread != me);
+    }
 }

@@ -2,15 +2,22 @@
 //! the communication point, then all step. Gauss–Seidel: FMUs step one after
 //! another in the system's order, each reading the outputs its predecessors
 //! have just computed for the end of the step.
+//!
+//! A run is [`initialise`] (setup, parameter values, inputs at the start
+//! time, exit initialisation) then [`run_steps`]; the recorded variables
+//! go to a sink one communication point at a time (the CSV of `run`, the
+//! signals a sweep computes its metrics from).
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::time::{Duration, Instant};
 
 use anyhow::{bail, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::model_info::VarInfo;
+use super::inputs::Inputs;
+use super::model_info::{VarInfo, VarType};
 use super::system::System;
+use super::values::Value;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Order {
@@ -18,27 +25,62 @@ pub enum Order {
     GaussSeidel,
 }
 
+/// What connected inputs hold during the first step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FirstInputs {
+    /// The initial values of the outputs they are connected to (as
+    /// libcosim and scripts/experiments/cosim.py).
+    Outputs,
+    /// Zero, as fmpy's `simulate_ssp` starts every connector.
+    Zero,
+}
+
+#[derive(Debug, Clone, Copy)]
 pub struct Plan {
     pub start: f64,
     pub stop: f64,
     pub step: f64,
     pub order: Order,
+    pub first_inputs: FirstInputs,
+    /// Show a progress bar on a terminal when the run takes long.
+    pub progress: bool,
 }
 
 impl Plan {
     /// Number of steps; the last one is shortened to end exactly at `stop`.
-    fn steps(&self) -> usize {
+    pub fn steps(&self) -> usize {
         ((self.stop - self.start) / self.step - 1e-9)
             .ceil()
             .max(0.0) as usize
     }
 
-    fn time(&self, k: usize) -> f64 {
+    /// Communication point `k`: start + k h, the last one exactly `stop`.
+    pub fn time(&self, k: usize) -> f64 {
         (self.start + k as f64 * self.step).min(self.stop)
+    }
+
+    pub fn check(&self) -> Result<()> {
+        if !(self.step > 0.0
+            && self.step.is_finite()
+            && self.stop > self.start
+            && self.stop.is_finite())
+        {
+            bail!(
+                "need a positive step and a stop time after the start (step {} s, start {} s, stop {} s)",
+                self.step,
+                self.start,
+                self.stop
+            );
+        }
+        if self.first_inputs == FirstInputs::Zero && self.order != Order::Jacobi {
+            bail!("--first-inputs zero needs --order jacobi");
+        }
+        Ok(())
     }
 }
 
-/// A variable written to the CSV.
+/// A variable recorded at every communication point.
+#[derive(Debug, Clone)]
 pub struct Probe {
     pub header: String,
     pub slave: usize,
@@ -58,27 +100,147 @@ pub struct Stats {
 /// stderr is a terminal); short runs and logs stay clean.
 const PROGRESS_AFTER: Duration = Duration::from_secs(1);
 
-fn exchange(sys: &mut System, into: Option<usize>, time: f64) -> Result<()> {
+/// The connections as the master passes them: Real ones grouped by the
+/// pair of FMUs they join (one fmi2GetReal and one fmi2SetReal per pair and
+/// exchange), the others one by one.
+struct Exchange {
+    groups: Vec<Group>,
+    others: Vec<usize>,
+}
+
+struct Group {
+    from: usize,
+    to: usize,
+    from_vrs: Vec<u32>,
+    to_vrs: Vec<u32>,
+    values: Vec<f64>,
+    /// "ctrl.force_measured, ctrl.position_measured", for errors.
+    names: String,
+}
+
+impl Exchange {
+    fn new(sys: &System) -> Exchange {
+        let mut groups: Vec<Group> = Vec::new();
+        let mut others = Vec::new();
+        for (k, l) in sys.links.iter().enumerate() {
+            if l.from.1.ty != VarType::Real || l.to.1.ty != VarType::Real {
+                others.push(k);
+                continue;
+            }
+            let name = format!("{}.{}", sys.slaves[l.to.0].name, l.to.1.name);
+            match groups
+                .iter_mut()
+                .find(|g| g.from == l.from.0 && g.to == l.to.0)
+            {
+                Some(g) => {
+                    g.from_vrs.push(l.from.1.vr);
+                    g.to_vrs.push(l.to.1.vr);
+                    g.values.push(0.0);
+                    g.names.push_str(", ");
+                    g.names.push_str(&name);
+                }
+                None => groups.push(Group {
+                    from: l.from.0,
+                    to: l.to.0,
+                    from_vrs: vec![l.from.1.vr],
+                    to_vrs: vec![l.to.1.vr],
+                    values: vec![0.0],
+                    names: name,
+                }),
+            }
+        }
+        Exchange { groups, others }
+    }
+
+    /// Outputs to inputs, into every FMU (`None`) or into one.
+    fn run(&mut self, sys: &mut System, into: Option<usize>, time: f64) -> Result<()> {
+        let System { links, slaves, .. } = sys;
+        for g in self
+            .groups
+            .iter_mut()
+            .filter(|g| into.is_none_or(|i| i == g.to))
+        {
+            slaves[g.from].get_reals(&g.from_vrs, &mut g.values, time)?;
+            slaves[g.to].set_reals(&g.to_vrs, &g.values, time, &g.names)?;
+        }
+        for l in self
+            .others
+            .iter()
+            .map(|&k| &links[k])
+            .filter(|l| into.is_none_or(|i| i == l.to.0))
+        {
+            let value = slaves[l.from.0].get(&l.from.1, time)?;
+            slaves[l.to.0].set(&l.to.1, value, time)?;
+        }
+        Ok(())
+    }
+}
+
+/// Every connected input set to zero of its type (fmpy's first step).
+fn zero_inputs(sys: &mut System, time: f64) -> Result<()> {
     let System { links, slaves, .. } = sys;
-    for l in links.iter().filter(|l| into.is_none_or(|i| i == l.to.0)) {
-        let value = slaves[l.from.0].get(&l.from.1, time)?;
-        slaves[l.to.0].set(&l.to.1, value, time)?;
+    for l in links.iter() {
+        let zero = match l.to.1.ty {
+            VarType::Real => Value::Real(0.0),
+            VarType::Boolean => Value::Boolean(false),
+            _ => Value::Integer(0),
+        };
+        slaves[l.to.0].set(&l.to.1, zero, time)?;
     }
     Ok(())
 }
 
-fn record(sys: &mut System, probes: &[Probe], time: f64, out: &mut dyn Write) -> Result<()> {
-    // Times are start + k h; 12 digits drop the rounding noise of k h
-    // (0.049800000000000004) from the column people read.
-    let shown: f64 = format!("{time:.12e}").parse().unwrap_or(time);
-    let mut line = fmi2_export::format_real(shown);
-    for p in probes {
-        line.push(',');
-        line.push_str(&sys.slaves[p.slave].get(&p.var, time)?.csv());
+/// Reads the probes: Real ones with one fmi2GetReal per FMU.
+struct Sampler {
+    /// (slave, value references, probe indices)
+    reals: Vec<(usize, Vec<u32>, Vec<usize>)>,
+    others: Vec<usize>,
+    buffer: Vec<f64>,
+}
+
+impl Sampler {
+    fn new(probes: &[Probe]) -> Sampler {
+        let mut reals: Vec<(usize, Vec<u32>, Vec<usize>)> = Vec::new();
+        let mut others = Vec::new();
+        for (k, p) in probes.iter().enumerate() {
+            if p.var.ty != VarType::Real {
+                others.push(k);
+            } else if let Some(r) = reals.iter_mut().find(|r| r.0 == p.slave) {
+                r.1.push(p.var.vr);
+                r.2.push(k);
+            } else {
+                reals.push((p.slave, vec![p.var.vr], vec![k]));
+            }
+        }
+        let longest = reals.iter().map(|r| r.1.len()).max().unwrap_or(0);
+        Sampler {
+            reals,
+            others,
+            buffer: vec![0.0; longest],
+        }
     }
-    line.push('\n');
-    out.write_all(line.as_bytes())?;
-    Ok(())
+
+    fn sample(
+        &mut self,
+        sys: &mut System,
+        probes: &[Probe],
+        time: f64,
+        row: &mut Vec<Value>,
+    ) -> Result<()> {
+        row.clear();
+        row.resize(probes.len(), Value::Real(0.0));
+        for (slave, vrs, at) in &self.reals {
+            let values = &mut self.buffer[..vrs.len()];
+            sys.slaves[*slave].get_reals(vrs, values, time)?;
+            for (k, v) in at.iter().zip(values.iter()) {
+                row[*k] = Value::Real(*v);
+            }
+        }
+        for &k in &self.others {
+            row[k] = sys.slaves[probes[k].slave].get(&probes[k].var, time)?;
+        }
+        Ok(())
+    }
 }
 
 /// "NAME [=====>    ] 120/1000 steps, 3s left" on `target`.
@@ -94,41 +256,49 @@ pub fn progress_bar(len: u64, unit: &str, target: ProgressDrawTarget) -> Progres
     bar
 }
 
-pub fn simulate(
-    sys: &mut System,
-    plan: &Plan,
-    probes: &[Probe],
-    out: &mut dyn Write,
-) -> Result<Stats> {
-    let started = Instant::now();
-    if !(plan.step > 0.0
-        && plan.step.is_finite()
-        && plan.stop > plan.start
-        && plan.stop.is_finite())
-    {
-        bail!(
-            "need a positive step and a stop time after the start (step {} s, start {} s, stop {} s)",
-            plan.step,
-            plan.start,
-            plan.stop
-        );
-    }
+/// Setup, the system's parameter values (file, then `--set`), the
+/// inputs' values at the start time, and exit initialisation, for every
+/// FMU of the system.
+pub fn initialise(sys: &mut System, plan: &Plan, inputs: Option<&Inputs>) -> Result<()> {
+    plan.check()?;
     for s in &mut sys.slaves {
         s.setup(plan.start, plan.stop)?;
     }
     for (i, var, value) in sys.parameters.clone() {
         sys.slaves[i].set(&var, value, plan.start)?;
     }
+    if let Some(inputs) = inputs {
+        inputs.apply(sys, plan.start)?;
+    }
     for s in &mut sys.slaves {
         s.exit_initialization(plan.start)?;
     }
-    let initialisation = started.elapsed();
-    let header: Vec<&str> = std::iter::once("time")
-        .chain(probes.iter().map(|p| p.header.as_str()))
-        .collect();
-    writeln!(out, "{}", header.join(","))?;
-    exchange(sys, None, plan.start)?;
-    record(sys, probes, plan.start, out)?;
+    Ok(())
+}
+
+/// The steps of an initialised system: `sink(time, values of probes)` at
+/// every communication point, start and stop included. Returns the number
+/// of steps.
+pub fn run_steps(
+    sys: &mut System,
+    plan: &Plan,
+    probes: &[Probe],
+    inputs: Option<&Inputs>,
+    sink: &mut dyn FnMut(f64, &[Value]) -> Result<()>,
+) -> Result<usize> {
+    let started = Instant::now();
+    let mut row = Vec::with_capacity(probes.len());
+    let mut exchange = Exchange::new(sys);
+    let mut sampler = Sampler::new(probes);
+    match plan.first_inputs {
+        FirstInputs::Outputs => exchange.run(sys, None, plan.start)?,
+        FirstInputs::Zero => zero_inputs(sys, plan.start)?,
+    }
+    if let Some(inputs) = inputs {
+        inputs.apply(sys, plan.start)?;
+    }
+    sampler.sample(sys, probes, plan.start, &mut row)?;
+    sink(plan.start, &row)?;
 
     let n = plan.steps();
     let bar = progress_bar(n as u64, "steps", ProgressDrawTarget::hidden());
@@ -145,14 +315,18 @@ pub fn simulate(
             }
             Order::GaussSeidel => {
                 for i in 0..sys.slaves.len() {
-                    exchange(sys, Some(i), t)?;
+                    exchange.run(sys, Some(i), t)?;
                     sys.slaves[i].do_step(t, h)?;
                 }
             }
         }
-        exchange(sys, None, t_next)?;
-        record(sys, probes, t_next, out)?;
-        if k % 1024 == 0 {
+        exchange.run(sys, None, t_next)?;
+        if let Some(inputs) = inputs {
+            inputs.apply(sys, t_next)?;
+        }
+        sampler.sample(sys, probes, t_next, &mut row)?;
+        sink(t_next, &row)?;
+        if plan.progress && k % 1024 == 0 {
             if !shown && started.elapsed() > PROGRESS_AFTER && std::io::stderr().is_terminal() {
                 bar.set_draw_target(ProgressDrawTarget::stderr());
                 shown = true;
@@ -164,13 +338,7 @@ pub fn simulate(
     for s in &mut sys.slaves {
         s.terminate(plan.stop)?;
     }
-    out.flush()?;
-    Ok(Stats {
-        steps: n,
-        rows: n + 1,
-        initialisation,
-        stepping: started.elapsed() - initialisation,
-    })
+    Ok(n)
 }
 
 #[cfg(test)]
@@ -184,6 +352,8 @@ mod tests {
             stop: 0.5,
             step: 1e-4,
             order: Order::Jacobi,
+            first_inputs: FirstInputs::Outputs,
+            progress: false,
         };
         assert_eq!(p.steps(), 5000);
         assert_eq!(p.time(5000), 0.5);
@@ -194,5 +364,18 @@ mod tests {
         };
         assert_eq!(p.steps(), 3);
         assert!((p.time(3) - p.time(2) - 0.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn zero_first_inputs_need_jacobi() {
+        let p = Plan {
+            start: 0.0,
+            stop: 1.0,
+            step: 0.1,
+            order: Order::GaussSeidel,
+            first_inputs: FirstInputs::Zero,
+            progress: false,
+        };
+        assert!(format!("{}", p.check().unwrap_err()).contains("jacobi"));
     }
 }

@@ -1,16 +1,23 @@
 //! `actuator-fmus run`: a fixed-step co-simulation master for .ssp systems
-//! and single .fmu files, on the `fmi` crate's importer.
+//! and single .fmu files, on the `fmi` crate's importer; and `sweep`, the
+//! same master over many designs.
 //!
 //! * `ssd`, `model_info`: reading SystemStructure.ssd and modelDescription.xml
 //! * `slave`: one FMU instance, with errors that name instance, call and time
 //! * `system`: components, connections and parameter values, all checked
 //! * `values`: `--set` and SSV values against a variable's type and unit
-//! * `master`: the Jacobi / Gauss–Seidel loop, CSV recording, progress
+//! * `inputs`: `--input FILE.csv`, inputs driven from a time series
+//! * `master`: the Jacobi / Gauss–Seidel loop, recording, progress
+//! * `sweep`, `designs`, `metrics`: design studies (grids, Latin
+//!   hypercubes), metrics of the recorded signals, one CSV row per design
 //! * `fmu_log`: what the FMUs log, attached to the error of a failed call
 
 mod args;
+pub mod designs;
 mod fmu_log;
+pub mod inputs;
 mod master;
+pub mod metrics;
 mod model_info;
 mod slave;
 mod ssd;
@@ -22,7 +29,7 @@ use std::io::Write;
 
 use anyhow::{bail, Context, Result};
 
-pub use args::RunArgs;
+pub use args::{RunArgs, SimArgs};
 use master::{Order, Plan, Probe};
 
 pub fn run(args: &RunArgs) -> Result<()> {
@@ -30,11 +37,12 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let loading = std::time::Instant::now();
     let mut sys = system::load(&args.file)?;
     let loading = loading.elapsed();
-    for text in &args.set {
+    for text in &args.sim.set {
         sys.add_override(text)?;
     }
     let probes = probes(&sys, &args.record)?;
-    let plan = plan(&sys, args)?;
+    let plan = plan(&sys, &args.sim)?;
+    let inputs = read_inputs(&sys, &args.sim, &plan)?;
     let mut out: Box<dyn Write> = match &args.out {
         Some(path) => Box::new(std::io::BufWriter::new(
             std::fs::File::create(path)
@@ -42,7 +50,43 @@ pub fn run(args: &RunArgs) -> Result<()> {
         )),
         None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
     };
-    let stats = master::simulate(&mut sys, &plan, &probes, &mut out)?;
+    let started = std::time::Instant::now();
+    master::initialise(&mut sys, &plan, inputs.as_ref())?;
+    let initialisation = started.elapsed();
+    // The header only once the FMUs have initialised: a refused value
+    // leaves standard output empty.
+    let header: Vec<&str> = std::iter::once("time")
+        .chain(probes.iter().map(|p| p.header.as_str()))
+        .collect();
+    writeln!(out, "{}", header.join(","))?;
+    let mut line = String::new();
+    let steps = master::run_steps(
+        &mut sys,
+        &plan,
+        &probes,
+        inputs.as_ref(),
+        &mut |time, values| {
+            // Times are start + k h; 12 digits drop the rounding noise of k h
+            // (0.049800000000000004) from the column people read.
+            let shown: f64 = format!("{time:.12e}").parse().unwrap_or(time);
+            line.clear();
+            line.push_str(&fmi2_export::format_real(shown));
+            for v in values {
+                line.push(',');
+                line.push_str(&v.csv());
+            }
+            line.push('\n');
+            out.write_all(line.as_bytes())?;
+            Ok(())
+        },
+    )?;
+    let stats = master::Stats {
+        steps,
+        rows: steps + 1,
+        initialisation,
+        stepping: started.elapsed() - initialisation,
+    };
+    out.flush()?;
     let order = match plan.order {
         Order::Jacobi => "Jacobi",
         Order::GaussSeidel => "Gauss-Seidel",
@@ -52,10 +96,14 @@ pub fn run(args: &RunArgs) -> Result<()> {
         .as_ref()
         .map(|p| format!(", wrote {}", p.display()))
         .unwrap_or_default();
+    let driven = inputs
+        .as_ref()
+        .map(|i| format!("; inputs {}", i.describe()))
+        .unwrap_or_default();
     let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
     eprintln!(
         "{}: {} steps of {} s from {} to {} s ({order}, {} FMU instances) in {:.1} ms \
-         (loading {:.1} ms, initialisation {:.1} ms, steps {:.1} ms); {} rows of {} variable(s){dest}",
+         (loading {:.1} ms, initialisation {:.1} ms, steps {:.1} ms); {} rows of {} variable(s){driven}{dest}",
         sys.name,
         stats.steps,
         plan.step,
@@ -70,6 +118,16 @@ pub fn run(args: &RunArgs) -> Result<()> {
         probes.len()
     );
     Ok(())
+}
+
+/// `--input`, read and checked against the run's time span.
+fn read_inputs(sys: &system::System, sim: &SimArgs, plan: &Plan) -> Result<Option<inputs::Inputs>> {
+    let Some(path) = &sim.input else {
+        return Ok(None);
+    };
+    let inputs = inputs::Inputs::read(path, sys, sim.interpolation)?;
+    inputs.check_covers(plan.start, plan.stop)?;
+    Ok(Some(inputs))
 }
 
 /// The recorded variables: as asked, or every output of every component.
@@ -95,23 +153,24 @@ fn probes(sys: &system::System, record: &[String]) -> Result<Vec<Probe>> {
     }
     record
         .iter()
-        .map(|path| {
-            let (i, var) = sys
-                .resolve(path.trim())
-                .with_context(|| format!("--record {path}"))?;
-            if var.ty == model_info::VarType::String {
-                bail!("--record {path}: String variables are not supported");
-            }
-            Ok(Probe {
-                header: path.trim().to_string(),
-                slave: i,
-                var: var.clone(),
-            })
-        })
+        .map(|path| probe(sys, path).with_context(|| format!("--record {path}")))
         .collect()
 }
 
-fn plan(sys: &system::System, args: &RunArgs) -> Result<Plan> {
+/// One recorded variable, `component.variable`.
+fn probe(sys: &system::System, path: &str) -> Result<Probe> {
+    let (i, var) = sys.resolve(path.trim())?;
+    if var.ty == model_info::VarType::String {
+        bail!("String variables are not supported");
+    }
+    Ok(Probe {
+        header: path.trim().to_string(),
+        slave: i,
+        var: var.clone(),
+    })
+}
+
+fn plan(sys: &system::System, args: &SimArgs) -> Result<Plan> {
     let e = sys.experiment;
     let start = e.start.unwrap_or(0.0);
     let stop = args
@@ -134,10 +193,14 @@ fn plan(sys: &system::System, args: &RunArgs) -> Result<Plan> {
     if !(stop.is_finite() && stop > start) {
         bail!("--stop {stop}: must be after the start time {start} s");
     }
-    Ok(Plan {
+    let plan = Plan {
         start,
         stop,
         step,
         order: args.order,
-    })
+        first_inputs: args.first_inputs,
+        progress: true,
+    };
+    plan.check()?;
+    Ok(plan)
 }

@@ -59,6 +59,9 @@ pub struct ModelInfo {
     pub model_name: String,
     pub vars: Vec<VarInfo>,
     pub experiment: Experiment,
+    /// CoSimulation canGetAndSetFMUstate: instances can save and restore
+    /// their state (sweeps keep initialised states for reuse).
+    pub can_get_and_set_state: bool,
 }
 
 impl ModelInfo {
@@ -122,6 +125,10 @@ impl ModelInfo {
             model_name: md.model_name,
             vars,
             experiment,
+            can_get_and_set_state: md
+                .co_simulation
+                .and_then(|c| c.can_get_and_set_state)
+                .is_some_and(|v| v == "true" || v == "1"),
         })
     }
 }
@@ -136,6 +143,14 @@ struct Md {
     default_experiment: Option<DefaultExperiment>,
     #[serde(rename = "ModelVariables")]
     model_variables: ModelVariables,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: Option<CoSimulationAttrs>,
+}
+
+#[derive(Deserialize)]
+struct CoSimulationAttrs {
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    can_get_and_set_state: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -239,5 +254,6 @@ mod tests {
         assert_eq!(md.var("signal").unwrap().unit, None);
         assert_eq!(md.var("signal").unwrap().causality, "output");
         assert_eq!(md.experiment.step, Some(1e-4));
+        assert!(md.can_get_and_set_state);
     }
 }

@@ -6,7 +6,7 @@ use std::rc::Rc;
 
 use anyhow::{anyhow, bail, Context, Result};
 use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi2::instance::{CoSimulation, Common, FmuState, InstanceCS};
 use fmi::fmi2::{Fmi2Error, Fmi2Res};
 use fmi::traits::FmiImport;
 
@@ -44,20 +44,56 @@ pub struct Slave {
     pub fmu: Rc<Fmu>,
 }
 
+fn instantiate(name: &str, fmu: &Fmu) -> Result<InstanceCS> {
+    fmu.import.instantiate_cs(name, false, false).map_err(|e| {
+        anyhow!(
+            "{name} ({}): fmi2Instantiate failed: {e}{}",
+            fmu.info.model_name,
+            said(name)
+        )
+    })
+}
+
 impl Slave {
     pub fn new(name: &str, fmu: Rc<Fmu>) -> Result<Slave> {
-        let inst = fmu.import.instantiate_cs(name, false, false).map_err(|e| {
-            anyhow!(
-                "{name} ({}): fmi2Instantiate failed: {e}{}",
-                fmu.info.model_name,
-                said(name)
-            )
-        })?;
+        let inst = instantiate(name, &fmu)?;
         Ok(Slave {
             name: name.to_string(),
             inst,
             fmu,
         })
+    }
+
+    /// fmi2Reset: back to the instantiated state with the start values.
+    pub fn reset(&mut self) -> Result<()> {
+        let r = self.inst.reset();
+        self.check("fmi2Reset", 0.0, r)
+    }
+
+    /// A new instance of the same (already loaded) FMU in place of this one.
+    pub fn reinstantiate(&mut self) -> Result<()> {
+        let inst = instantiate(&self.name, &self.fmu)?;
+        // The old instance is freed here, after the new one exists.
+        self.inst = inst;
+        Ok(())
+    }
+
+    /// fmi2GetFMUstate: a saved copy of the instance's state (kept, and
+    /// freed, by the instance).
+    pub fn save_state(&mut self, time: f64) -> Result<FmuState> {
+        self.inst.get_fmu_state().map_err(|e| {
+            anyhow!(
+                "{}: fmi2GetFMUstate at t = {time} s failed ({e}){}",
+                self.label(),
+                said(&self.name)
+            )
+        })
+    }
+
+    /// fmi2SetFMUstate with a state this instance saved.
+    pub fn restore_state(&mut self, state: &FmuState, time: f64) -> Result<()> {
+        let r: Result<Fmi2Res, Fmi2Error> = self.inst.set_fmu_state(state).into();
+        self.check("fmi2SetFMUstate", time, r)
     }
 
     pub fn info(&self) -> &ModelInfo {
@@ -125,6 +161,19 @@ impl Slave {
         };
         self.check(function, time, r)
             .with_context(|| format!("setting {}.{}", self.name, var.name))
+    }
+
+    /// fmi2GetReal of several variables at once.
+    pub fn get_reals(&mut self, vrs: &[u32], out: &mut [f64], time: f64) -> Result<()> {
+        let r = self.inst.get_real(vrs, out);
+        self.check("fmi2GetReal", time, r)
+    }
+
+    /// fmi2SetReal of several variables at once; `names` for the error.
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64], time: f64, names: &str) -> Result<()> {
+        let r = self.inst.set_real(vrs, values);
+        self.check("fmi2SetReal", time, r)
+            .with_context(|| format!("setting {names}"))
     }
 
     pub fn get(&mut self, var: &VarInfo, time: f64) -> Result<Value> {

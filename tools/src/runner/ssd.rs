@@ -4,7 +4,7 @@
 //! external parameter files, system-level connectors) is refused by name
 //! rather than ignored.
 
-use crate::packaging::ssp::MASTER_ANNOTATION;
+use crate::packaging::ssp::{MASTER_ANNOTATION, OSP_ANNOTATION};
 use anyhow::{bail, Context, Result};
 use serde::Deserialize;
 
@@ -46,7 +46,8 @@ pub struct SystemDecl {
     pub connections: Vec<ConnectionDecl>,
     pub start_time: Option<f64>,
     pub stop_time: Option<f64>,
-    /// From our FixedStepMaster annotation, if present.
+    /// From the default experiment's osp:FixedStepAlgorithm baseStepSize
+    /// (or the FixedStepMaster annotation of earlier files), if present.
     pub step_size: Option<f64>,
 }
 
@@ -121,13 +122,21 @@ pub fn parse(xml: &str) -> Result<SystemDecl> {
         });
     }
     let experiment = ssd.default_experiment;
-    let step_size = experiment
-        .as_ref()
-        .and_then(|e| e.annotations.as_ref())
-        .into_iter()
-        .flat_map(|a| &a.annotation)
-        .filter(|a| a.kind == MASTER_ANNOTATION)
-        .find_map(|a| a.master.as_ref()?.step_size);
+    let annotations = || {
+        experiment
+            .as_ref()
+            .and_then(|e| e.annotations.as_ref())
+            .into_iter()
+            .flat_map(|a| &a.annotation)
+    };
+    let step_size = annotations()
+        .filter(|a| a.kind == OSP_ANNOTATION)
+        .find_map(|a| a.algorithm.as_ref()?.fixed_step.as_ref()?.base_step_size)
+        .or_else(|| {
+            annotations()
+                .filter(|a| a.kind == MASTER_ANNOTATION)
+                .find_map(|a| a.master.as_ref()?.step_size)
+        });
     Ok(SystemDecl {
         name: ssd.name,
         components,
@@ -330,6 +339,20 @@ struct Annotation {
     kind: String,
     #[serde(rename = "FixedStepMaster")]
     master: Option<FixedStepMaster>,
+    #[serde(rename = "Algorithm")]
+    algorithm: Option<Algorithm>,
+}
+
+#[derive(Deserialize)]
+struct Algorithm {
+    #[serde(rename = "FixedStepAlgorithm")]
+    fixed_step: Option<FixedStepAlgorithm>,
+}
+
+#[derive(Deserialize)]
+struct FixedStepAlgorithm {
+    #[serde(rename = "@baseStepSize")]
+    base_step_size: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -352,13 +375,42 @@ mod tests {
         let names: Vec<_> = s.components.iter().map(|c| c.name.as_str()).collect();
         assert_eq!(names, ["reference", "ctrl", "plant"]);
         assert_eq!(s.components[0].source, "resources/ReferenceSignal.fmu");
+        // Enumerations as the item's Integer value (step = 1).
         assert_eq!(
             s.components[0].parameters[0],
-            ("shape".to_string(), SsvValue::Enumeration("step".into()))
+            ("shape".to_string(), SsvValue::Integer(1))
         );
         assert_eq!(s.components[0].connectors[0].unit.as_deref(), Some("rad"));
         assert_eq!(s.connections.len(), 4);
         assert_eq!(s.stop_time, Some(0.5));
         assert_eq!(s.step_size, Some(1e-4));
+        // Only connected inputs are connectors.
+        let ctrl: Vec<_> = s.components[1]
+            .connectors
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect();
+        assert!(ctrl.contains(&"joint_angle_reference") && ctrl.contains(&"motor_current"));
+        let plant: Vec<_> = s.components[2]
+            .connectors
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect();
+        assert!(!plant.contains(&"external_torque") && plant.contains(&"motor_current"));
+    }
+
+    #[test]
+    fn reads_the_step_of_earlier_files() {
+        let xml = crate::packaging::systems::sea_impedance_loop()
+            .ssd_xml()
+            .unwrap();
+        let start = xml.find("<ssc:Annotation").unwrap();
+        let end = xml.find("</ssd:Annotations>").unwrap();
+        let old = format!(
+            "{}<ssc:Annotation type=\"{MASTER_ANNOTATION}\"><FixedStepMaster stepSize=\"2e-4\"/></ssc:Annotation>{}",
+            &xml[..start],
+            &xml[end..]
+        );
+        assert_eq!(parse(&old).unwrap().step_size, Some(2e-4));
     }
 }

@@ -1,345 +1,617 @@
-//! `actuator-fmus sweep`: N independent E2 closed loops
-//! (HydraulicForceController + HydraulicActuator, force step at t = 0,
-//! fixed-step Jacobi as `run` and `cosim.py`) over a grid of
-//! compensation_gain x plant load_mass, in parallel threads, one CSV summary
-//! row per run. The controller keeps its own (nominal) load model unless
-//! `--match-mass`, so the load mass axis is a model error.
+//! `actuator-fmus sweep SYSTEM.ssp|FMU.fmu`: one simulation per design
+//! (see [`super::designs`]), metrics of the recorded signals (see
+//! [`super::metrics`]), one CSV row per design in design order:
+//! `design,<varied variables>,<metrics>,error`. A design that fails (an
+//! FMU refusing a value, a failed step) gets its error text in the last
+//! column and empty metrics, and the sweep goes on.
 //!
-//! The FMUs run in process (the same code as the .fmu archives, without the
-//! dynamic loader); runs are independent, so the result does not depend on
-//! the number of threads and rows come out in grid order.
+//! Threads: each loads the system once (unzip, dlopen, instantiate) and
+//! then runs designs one after another on the same instances: fmi2Reset
+//! between designs (a new instance only if the reset fails), and, for an
+//! FMU that can save its state, the state right after initialisation is
+//! kept per distinct set of values given to that FMU, so a design that
+//! gives it the same values again restores that state instead of
+//! initialising again (the controllers' auto-tune runs once per distinct
+//! controller, not once per design). `--fresh` instantiates every FMU anew
+//! for every design instead; both give the same CSV, byte for byte.
+//! Designs are independent, so the CSV does not depend on the number of
+//! threads, nor on `--range` splitting the design list into parts.
 
+use std::collections::{BTreeMap, HashMap, HashSet};
 use std::io::Write;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context, Result};
+use fmi::fmi2::instance::FmuState;
 
-use actuator_fmus::fmi2::instance::Value;
-use actuator_fmus::fmi2::{BaseType, FmuModel, Instance};
-use actuator_fmus::models::{HydraulicActuator, HydraulicForceController};
+use super::designs::{self, Designs};
+use super::inputs::Inputs;
+use super::master::{self, Plan, Probe};
+use super::metrics::{self, MetricSpec};
+use super::system::{self, System};
+use super::values::Value;
+use super::{fmu_log, SimArgs};
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct SweepArgs {
-    /// Controller compensation_gain values (comma separated).
-    #[arg(long, value_delimiter = ',', default_values_t = [0.0, 0.5, 1.0])]
-    pub gains: Vec<f64>,
-    /// Plant load_mass values in kg (comma separated).
-    #[arg(long, value_delimiter = ',', default_values_t = [25.0, 50.0, 100.0])]
-    pub masses: Vec<f64>,
-    /// Also give the controller the plant's load mass (no model error).
-    #[arg(long)]
-    pub match_mass: bool,
-    /// Force step amplitude in N.
-    #[arg(long, default_value_t = 100.0)]
-    pub amplitude: f64,
-    /// Stop time in s.
-    #[arg(long, default_value_t = 0.3)]
-    pub stop: f64,
-    /// Communication step in s.
-    #[arg(long, default_value_t = 1e-4)]
-    pub step: f64,
+    /// A system (SYSTEM.ssp) or a single FMU (FMU.fmu).
+    pub file: PathBuf,
+    /// A varied variable: component.variable=v1,v2,... or =START:STOP:COUNT
+    /// (grid; repeat for more variables, the first outermost), or =LO:HI
+    /// with --samples. Several variables before '=' take the same value.
+    #[arg(long = "vary", value_name = "COMPONENT.VARIABLE[,...]=VALUES")]
+    pub vary: Vec<String>,
+    /// A Latin hypercube of N designs over the --vary ranges (instead of the grid).
+    #[arg(long, value_name = "N")]
+    pub samples: Option<usize>,
+    /// Seed of the Latin hypercube.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// A metric column: [NAME=]KIND(SIGNAL[,REFERENCE]) with KIND final,
+    /// peak, max, min, overshoot, rise_time, settling_time, settled or
+    /// rms_error (repeat for more).
+    #[arg(long = "metric", value_name = "[NAME=]KIND(SIGNAL[,REF])")]
+    pub metrics: Vec<String>,
+    #[command(flatten)]
+    pub sim: SimArgs,
     /// Worker threads (default: available parallelism).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Run only designs START..END (0-based, END excluded) of the design
+    /// list, for splitting a sweep over processes or machines.
+    #[arg(long, value_name = "START:END")]
+    pub range: Option<String>,
+    /// Print the design list (design index and varied values) and stop.
+    #[arg(long)]
+    pub list: bool,
+    /// New FMU instances for every design (no fmi2Reset, no saved
+    /// initial states): slower, the same results.
+    #[arg(long)]
+    pub fresh: bool,
     /// CSV output (standard output when not given).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
 
-/// One run's summary.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Summary {
-    pub gain: f64,
-    pub mass: f64,
-    /// 2 % settling time in s (the stop time when it never settles).
-    pub settling_time: f64,
-    /// Peak above the step, relative to it.
-    pub overshoot: f64,
-    /// The force at the stop time, N.
-    pub final_force: f64,
-    /// Finite, bounded (|F| <= 3 x step) and not diverging: the error at the
-    /// stop time is no larger than at half time (or within the 2 % band).
-    pub stable: bool,
-    /// Within the 2 % band at the stop time.
-    pub settled: bool,
+/// Everything a worker needs besides its own loaded system.
+struct Job {
+    plan: Plan,
+    designs: Designs,
+    range: std::ops::Range<usize>,
+    metrics: Vec<MetricSpec>,
+    /// Recorded signal headers, in probe order.
+    signals: Vec<String>,
+    /// Per metric: (signal index, reference index).
+    metric_signals: Vec<(usize, Option<usize>)>,
+    /// Per slave: keep initialised states (its values repeat across designs).
+    cache_slave: Vec<bool>,
+    fresh: bool,
 }
 
-pub const HEADER: &str =
-    "compensation_gain,load_mass,settling_time,overshoot,final_force,stable,settled";
+/// Where the time of the designs went, summed over a worker's designs.
+#[derive(Default, Clone, Copy)]
+struct Timing {
+    loading: Duration,
+    resetting: Duration,
+    initialisation: Duration,
+    steps: Duration,
+    metrics: Duration,
+    designs: usize,
+    /// FMU initialisations done, and replaced by a saved state.
+    initialised: usize,
+    restored: usize,
+}
 
-impl Summary {
-    /// `{:e}` prints the shortest string that reads back to the same f64,
-    /// so another master can compare the rows exactly.
-    pub fn csv(&self) -> String {
-        format!(
-            "{:e},{:e},{:e},{:e},{:e},{},{}",
-            self.gain,
-            self.mass,
-            self.settling_time,
-            self.overshoot,
-            self.final_force,
-            self.stable,
-            self.settled
-        )
+impl Timing {
+    fn add(&mut self, o: &Timing) {
+        self.loading += o.loading;
+        self.resetting += o.resetting;
+        self.initialisation += o.initialisation;
+        self.steps += o.steps;
+        self.metrics += o.metrics;
+        self.designs += o.designs;
+        self.initialised += o.initialised;
+        self.restored += o.restored;
     }
 }
 
-fn vr<M: FmuModel>(name: &str) -> u32 {
-    M::variables()
-        .iter()
-        .find(|v| v.name == name)
-        .map(|v| v.value_reference)
-        .unwrap_or_else(|| panic!("{} has no variable {name}", M::NAME))
-}
-
-fn call<T>(what: &str, r: Result<T, actuator_fmus::fmi2::CallError>) -> Result<T> {
-    r.map_err(|e| anyhow::anyhow!("{what}: {e:?}"))
-}
-
-/// One closed-loop run: force at every communication point.
-pub fn simulate(args: &SweepArgs, gain: f64, mass: f64) -> Result<Vec<f64>> {
-    type Ct = HydraulicForceController;
-    type Pl = HydraulicActuator;
-    let mut ctrl = Instance::<Ct>::in_process("ctrl");
-    let mut plant = Instance::<Pl>::in_process("plant");
-    call("ctrl enter", ctrl.enter_initialization_mode())?;
-    call("plant enter", plant.enter_initialization_mode())?;
-    call(
-        "set compensation_gain",
-        ctrl.set(BaseType::Real, &[vr::<Ct>("compensation_gain")], |_| {
-            Value::Real(gain)
-        }),
-    )?;
-    call(
-        "set load_mass",
-        plant.set(BaseType::Real, &[vr::<Pl>("load_mass")], |_| {
-            Value::Real(mass)
-        }),
-    )?;
-    if args.match_mass {
-        call(
-            "set ctrl load_mass",
-            ctrl.set(BaseType::Real, &[vr::<Ct>("load_mass")], |_| {
-                Value::Real(mass)
-            }),
-        )?;
-    }
-    call("ctrl exit", ctrl.exit_initialization_mode())?;
-    call("plant exit", plant.exit_initialization_mode())?;
-    let sensors = [
-        ("force", "force_measured"),
-        ("position", "position_measured"),
-        ("velocity", "velocity_measured"),
-        ("pressure_a", "pressure_a_measured"),
-        ("pressure_b", "pressure_b_measured"),
-    ];
-    let from: Vec<u32> = sensors.iter().map(|(o, _)| vr::<Pl>(o)).collect();
-    let to: Vec<u32> = sensors.iter().map(|(_, i)| vr::<Ct>(i)).collect();
-    let (cmd_out, cmd_in) = (vr::<Ct>("valve_command"), vr::<Pl>("valve_command"));
-    call(
-        "set force_reference",
-        ctrl.set(BaseType::Real, &[vr::<Ct>("force_reference")], |_| {
-            Value::Real(args.amplitude)
-        }),
-    )?;
-    let n = ((args.stop / args.step) - 1e-9).ceil().max(0.0) as usize;
-    let mut force = Vec::with_capacity(n + 1);
-    let mut y = [0.0; 5];
-    let mut u = 0.0;
-    for k in 0..=n {
-        let t = k as f64 * args.step;
-        call(
-            "plant get",
-            plant.get(BaseType::Real, &from, |i, v| {
-                if let Value::Real(x) = v {
-                    y[i] = x
-                }
-            }),
-        )?;
-        force.push(y[0]);
-        if k == n {
-            break;
+/// A loaded system with its parameter overrides and inputs, as every worker
+/// prepares it.
+fn prepare(args: &SweepArgs) -> Result<(System, Option<Inputs>)> {
+    let sys = {
+        let mut sys = system::load(&args.file)?;
+        for text in &args.sim.set {
+            sys.add_override(text)?;
         }
-        call(
-            "ctrl get",
-            ctrl.get(BaseType::Real, &[cmd_out], |_, v| {
-                if let Value::Real(x) = v {
-                    u = x
-                }
-            }),
-        )?;
-        call(
-            "ctrl set",
-            ctrl.set(BaseType::Real, &to, |i| Value::Real(y[i])),
-        )?;
-        call(
-            "plant set",
-            plant.set(BaseType::Real, &[cmd_in], |_| Value::Real(u)),
-        )?;
-        let h = args.step.min(args.stop - t);
-        if call("ctrl doStep", ctrl.do_step(t, h)).is_err()
-            || call("plant doStep", plant.do_step(t, h)).is_err()
-        {
-            // A failed step (e.g. the integrator diverging) is an unstable run.
-            force.push(f64::NAN);
-            break;
-        }
-    }
-    Ok(force)
-}
-
-/// Settling time (2 % band, last exit), overshoot, stability of a step response.
-pub fn summarise(gain: f64, mass: f64, force: &[f64], amplitude: f64, step: f64) -> Summary {
-    let finite = force.iter().all(|f| f.is_finite());
-    let last = *force.last().unwrap_or(&f64::NAN);
-    let peak = force.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    let overshoot = ((peak - amplitude) / amplitude).max(0.0);
-    let outside = force
-        .iter()
-        .rposition(|f| !f.is_finite() || ((f - amplitude) / amplitude).abs() > 0.02);
-    let settling_time = match outside {
-        None => 0.0,
-        Some(k) => (k + 1) as f64 * step,
+        sys
     };
-    let a = amplitude.abs();
-    let err_end = (last - amplitude).abs();
-    let err_mid = (force[force.len() / 2] - amplitude).abs();
-    let bounded = force.iter().all(|f| f.abs() <= 3.0 * a);
-    let settled = finite && err_end <= 0.02 * a;
-    let stable = finite && bounded && (err_end <= err_mid || settled);
-    Summary {
-        gain,
-        mass,
-        settling_time: settling_time.min((force.len() - 1) as f64 * step),
-        overshoot,
-        final_force: last,
-        stable,
-        settled,
-    }
+    let inputs = match &args.sim.input {
+        Some(path) => Some(Inputs::read(path, &sys, args.sim.interpolation)?),
+        None => None,
+    };
+    Ok((sys, inputs))
 }
 
-/// Every grid point, gains outer, masses inner, on `threads` threads.
-pub fn run_grid(args: &SweepArgs, threads: usize) -> Result<Vec<Summary>> {
-    let points: Vec<(f64, f64)> = args
-        .gains
+/// The key of what a design gives slave `i` before initialisation.
+fn key(
+    designs: &Designs,
+    row: &[Value],
+    slave: usize,
+    inputs: &[(usize, u32, Value)],
+) -> Vec<(u32, u64)> {
+    let bits = |v: &Value| match *v {
+        Value::Real(x) => x.to_bits(),
+        Value::Integer(x) => x as u64,
+        Value::Boolean(b) => b as u64,
+    };
+    designs
+        .columns
         .iter()
-        .flat_map(|&g| args.masses.iter().map(move |&m| (g, m)))
-        .collect();
-    let results: Mutex<Vec<Option<Result<Summary>>>> =
-        Mutex::new((0..points.len()).map(|_| None).collect());
-    let next = AtomicUsize::new(0);
-    // Drawn only when stderr is a terminal (indicatif hides it otherwise).
-    let bar = super::master::progress_bar(
-        points.len() as u64,
-        "runs",
-        indicatif::ProgressDrawTarget::stderr(),
-    );
-    bar.set_message("sweep");
-    std::thread::scope(|s| {
-        for _ in 0..threads.max(1) {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(&(g, m)) = points.get(i) else { break };
-                let r = simulate(args, g, m)
-                    .map(|f| summarise(g, m, &f, args.amplitude, args.step))
-                    .with_context(|| format!("run compensation_gain={g}, load_mass={m}"));
-                results.lock().unwrap()[i] = Some(r);
-                bar.inc(1);
-            });
-        }
-    });
-    bar.finish_and_clear();
-    results
-        .into_inner()
-        .unwrap()
-        .into_iter()
-        .map(|r| r.expect("every point is run"))
+        .zip(row)
+        .filter(|(c, _)| c.slave == slave)
+        .map(|(c, v)| (c.var.vr, bits(v)))
+        .chain(
+            inputs
+                .iter()
+                .filter(|(i, _, _)| *i == slave)
+                .map(|(_, vr, v)| (*vr, bits(v))),
+        )
         .collect()
 }
 
-pub fn sweep(args: &SweepArgs) -> Result<()> {
-    if !(args.step > 0.0 && args.step.is_finite() && args.stop > 0.0 && args.stop.is_finite()) {
-        bail!("--step and --stop must be positive numbers of seconds");
+struct Worker<'a> {
+    sys: System,
+    inputs: Option<Inputs>,
+    probes: Vec<Probe>,
+    job: &'a Job,
+    /// Per slave: initialised states by key.
+    cache: Vec<HashMap<Vec<(u32, u64)>, FmuState>>,
+    used: bool,
+    timing: Timing,
+}
+
+/// Saved initial states kept per FMU instance and thread, at most.
+const CACHE_LIMIT: usize = 4096;
+
+impl<'a> Worker<'a> {
+    fn new(sys: System, inputs: Option<Inputs>, job: &'a Job, loading: Duration) -> Result<Self> {
+        let probes = job
+            .signals
+            .iter()
+            .map(|s| super::probe(&sys, s).with_context(|| format!("--metric signal {s}")))
+            .collect::<Result<Vec<_>>>()?;
+        let cache = (0..sys.slaves.len()).map(|_| HashMap::new()).collect();
+        Ok(Worker {
+            sys,
+            inputs,
+            probes,
+            job,
+            cache,
+            used: false,
+            timing: Timing {
+                loading,
+                ..Timing::default()
+            },
+        })
     }
-    if args.amplitude == 0.0 || !args.amplitude.is_finite() {
-        bail!("--amplitude must be a non-zero number of newtons");
+
+    /// Back to freshly instantiated FMUs.
+    fn renew(&mut self) -> Result<()> {
+        for (s, cache) in self.sys.slaves.iter_mut().zip(&mut self.cache) {
+            if self.job.fresh || s.reset().is_err() {
+                // The saved states belonged to the old instance.
+                cache.clear();
+                s.reinstantiate()?;
+            }
+        }
+        Ok(())
     }
-    if args.gains.is_empty() || args.masses.is_empty() {
-        bail!("--gains and --masses need at least one value each");
+
+    fn initialise(&mut self, row: &[Value]) -> Result<()> {
+        let plan = &self.job.plan;
+        let designs = &self.job.designs;
+        let at_start = self
+            .inputs
+            .as_ref()
+            .map(|i| i.at(plan.start))
+            .unwrap_or_default();
+        for i in 0..self.sys.slaves.len() {
+            let cached = self.job.cache_slave[i];
+            let k = if cached {
+                key(designs, row, i, &at_start)
+            } else {
+                Vec::new()
+            };
+            if let Some(state) = self.cache[i].get(&k).filter(|_| cached) {
+                self.sys.slaves[i].restore_state(state, plan.start)?;
+                self.timing.restored += 1;
+                continue;
+            }
+            let s = &mut self.sys.slaves[i];
+            s.setup(plan.start, plan.stop)?;
+            for (j, var, value) in &self.sys.parameters {
+                if *j == i {
+                    s.set(var, *value, plan.start)?;
+                }
+            }
+            for (c, value) in designs.columns.iter().zip(row) {
+                if c.slave == i {
+                    s.set(&c.var, *value, plan.start)?;
+                }
+            }
+            for (j, vr, value) in &at_start {
+                if *j == i {
+                    let var = s
+                        .info()
+                        .vars
+                        .iter()
+                        .find(|v| v.vr == *vr && v.causality == "input")
+                        .cloned();
+                    if let Some(var) = var {
+                        s.set(&var, *value, plan.start)?;
+                    }
+                }
+            }
+            s.exit_initialization(plan.start)?;
+            self.timing.initialised += 1;
+            if cached && self.cache[i].len() < CACHE_LIMIT {
+                let state = s.save_state(plan.start)?;
+                self.cache[i].insert(k, state);
+            }
+        }
+        Ok(())
     }
-    let threads = args.threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
-    let started = Instant::now();
-    let rows = run_grid(args, threads)?;
-    let wall = started.elapsed().as_secs_f64();
-    let mut out: Box<dyn Write> = match &args.out {
+
+    /// One design: its metrics, or the error that stopped it.
+    fn run(&mut self, row: &[Value]) -> Result<Vec<f64>> {
+        fmu_log::clear_thread();
+        let t0 = Instant::now();
+        if self.used {
+            self.renew()?;
+        }
+        self.used = true;
+        let t1 = Instant::now();
+        self.timing.resetting += t1 - t0;
+        let result = self.initialise(row);
+        let t2 = Instant::now();
+        self.timing.initialisation += t2 - t1;
+        result?;
+        let n = self.job.plan.steps() + 1;
+        let mut time = Vec::with_capacity(n);
+        let mut signals: Vec<Vec<f64>> = vec![Vec::with_capacity(n); self.probes.len()];
+        let result = master::run_steps(
+            &mut self.sys,
+            &self.job.plan,
+            &self.probes,
+            self.inputs.as_ref(),
+            &mut |t, values| {
+                time.push(t);
+                for (s, v) in signals.iter_mut().zip(values) {
+                    s.push(match *v {
+                        Value::Real(x) => x,
+                        Value::Integer(x) => x as f64,
+                        Value::Boolean(b) => b as i32 as f64,
+                    });
+                }
+                Ok(())
+            },
+        );
+        let t3 = Instant::now();
+        self.timing.steps += t3 - t2;
+        result?;
+        let values = self
+            .job
+            .metrics
+            .iter()
+            .zip(&self.job.metric_signals)
+            .map(|(m, (y, r))| {
+                metrics::compute(
+                    m.kind,
+                    &time,
+                    &signals[*y],
+                    r.map(|r| signals[r].as_slice()),
+                )
+            })
+            .collect();
+        self.timing.metrics += t3.elapsed();
+        self.timing.designs += 1;
+        Ok(values)
+    }
+}
+
+/// Rows written in design order as they complete.
+struct Output {
+    csv: csv::Writer<Box<dyn Write + Send>>,
+    pending: BTreeMap<usize, Vec<String>>,
+    next: usize,
+    failed: usize,
+}
+
+impl Output {
+    fn put(&mut self, index: usize, row: Vec<String>) -> Result<()> {
+        self.pending.insert(index, row);
+        while let Some(row) = self.pending.remove(&self.next) {
+            self.csv.write_record(&row)?;
+            self.next += 1;
+        }
+        Ok(())
+    }
+}
+
+fn row_text(job: &Job, index: usize, result: &Result<Vec<f64>>) -> Vec<String> {
+    let d = &job.designs;
+    let mut row = vec![index.to_string()];
+    row.extend(
+        d.columns
+            .iter()
+            .zip(&d.rows[index])
+            .map(|(c, v)| designs::value_text(&c.var, v)),
+    );
+    match result {
+        Ok(values) => {
+            row.extend(values.iter().map(|v| fmi2_export::format_real(*v)));
+            row.push(String::new());
+        }
+        Err(e) => {
+            row.extend(job.metrics.iter().map(|_| String::new()));
+            row.push(format!("{e:#}").replace(['\n', '\r'], " "));
+        }
+    }
+    row
+}
+
+fn open_output(out: &Option<PathBuf>) -> Result<Box<dyn Write + Send>> {
+    Ok(match out {
         Some(path) => Box::new(std::io::BufWriter::new(
             std::fs::File::create(path)
                 .with_context(|| format!("cannot create {}", path.display()))?,
         )),
-        None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
-    };
-    writeln!(out, "{HEADER}")?;
-    for r in &rows {
-        writeln!(out, "{}", r.csv())?;
-    }
-    out.flush()?;
-    eprintln!(
-        "sweep: {} runs of {} s ({} steps of {} s) on {threads} thread(s) in {wall:.3} s ({:.1} runs/s, {} stable, {} settled)",
-        rows.len(),
-        args.stop,
-        ((args.stop / args.step) - 1e-9).ceil(),
-        args.step,
-        rows.len() as f64 / wall,
-        rows.iter().filter(|r| r.stable).count(),
-        rows.iter().filter(|r| r.settled).count()
-    );
-    Ok(())
+        None => Box::new(std::io::BufWriter::new(std::io::stdout())),
+    })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn metrics_of_a_known_response() {
-        // 0, 50, 110, 101, 100, 100: peak 10 % over, settles (2 %) after sample 2.
-        let f = [0.0, 50.0, 110.0, 101.0, 100.0, 100.0];
-        let s = summarise(1.0, 50.0, &f, 100.0, 0.01);
-        assert!((s.overshoot - 0.1).abs() < 1e-12);
-        assert!((s.settling_time - 0.03).abs() < 1e-12);
-        assert!(s.stable && s.settled);
-        let s = summarise(1.0, 50.0, &[0.0, 1e3, f64::NAN], 100.0, 0.01);
-        assert!(!s.stable && !s.settled);
-        // A growing oscillation is unstable even while it stays bounded.
-        let s = summarise(1.0, 50.0, &[0.0, 110.0, 95.0, 115.0, 80.0], 100.0, 0.01);
-        assert!(!s.stable);
-        // A slow but converging response is stable, not settled.
-        let s = summarise(1.0, 50.0, &[0.0, 60.0, 80.0, 90.0, 95.0], 100.0, 0.01);
-        assert!(s.stable && !s.settled);
+pub fn sweep(args: &SweepArgs) -> Result<()> {
+    fmu_log::install();
+    let started = Instant::now();
+    let (sys, inputs) = prepare(args)?;
+    let loading = started.elapsed();
+    let plan = Plan {
+        progress: false,
+        ..super::plan(&sys, &args.sim)?
+    };
+    if let Some(inputs) = &inputs {
+        inputs.check_covers(plan.start, plan.stop)?;
     }
-
-    #[test]
-    fn threads_do_not_change_the_result() {
-        let args = SweepArgs {
-            gains: vec![0.0, 1.0],
-            masses: vec![50.0],
-            match_mass: false,
-            amplitude: 100.0,
-            stop: 0.02,
-            step: 1e-4,
-            threads: None,
-            out: None,
-        };
-        let one = run_grid(&args, 1).unwrap();
-        let two = run_grid(&args, 2).unwrap();
-        assert_eq!(one, two);
-        assert_eq!(one.len(), 2);
+    let designs = designs::build(&sys, &args.vary, args.samples, args.seed)?;
+    let range = match &args.range {
+        Some(text) => designs::parse_range(text, designs.rows.len())?,
+        None => 0..designs.rows.len(),
+    };
+    if args.list {
+        let mut csv = csv::Writer::from_writer(open_output(&args.out)?);
+        let mut header = vec!["design".to_string()];
+        header.extend(designs.columns.iter().map(|c| c.path.clone()));
+        csv.write_record(&header)?;
+        for d in range.clone() {
+            let mut row = vec![d.to_string()];
+            row.extend(
+                designs
+                    .columns
+                    .iter()
+                    .zip(&designs.rows[d])
+                    .map(|(c, v)| designs::value_text(&c.var, v)),
+            );
+            csv.write_record(&row)?;
+        }
+        csv.flush()?;
+        // For splitting the list (scripts/perf/dask_sweep.py reads this).
+        eprintln!(
+            "list: {} designs ({}), in blocks of {} that share the outermost value",
+            range.len(),
+            designs.description,
+            designs.block
+        );
+        return Ok(());
     }
+    if args.metrics.is_empty() {
+        bail!("no metrics: give at least one --metric, e.g. --metric 'overshoot(plant.force,reference.signal)'");
+    }
+    let metrics: Vec<MetricSpec> = args
+        .metrics
+        .iter()
+        .map(|m| metrics::parse(m))
+        .collect::<Result<_>>()?;
+    let mut names = HashSet::new();
+    for m in &metrics {
+        if !names.insert(m.name.as_str())
+            || designs.columns.iter().any(|c| c.path == m.name)
+            || m.name == "design"
+            || m.name == "error"
+        {
+            bail!(
+                "--metric: column {:?} is used twice; name it: NAME=KIND(...)",
+                m.name
+            );
+        }
+    }
+    let mut signals: Vec<String> = Vec::new();
+    let mut index_of = |s: &str| {
+        let s = s.trim().to_string();
+        match signals.iter().position(|x| *x == s) {
+            Some(i) => i,
+            None => {
+                signals.push(s);
+                signals.len() - 1
+            }
+        }
+    };
+    let metric_signals: Vec<(usize, Option<usize>)> = metrics
+        .iter()
+        .map(|m| {
+            (
+                index_of(&m.signal),
+                m.reference.as_deref().map(&mut index_of),
+            )
+        })
+        .collect();
+    // An FMU's initialised state is worth keeping when the designs give it
+    // the same values more than once.
+    let at_start = inputs
+        .as_ref()
+        .map(|i| i.at(plan.start))
+        .unwrap_or_default();
+    let cache_slave = (0..sys.slaves.len())
+        .map(|i| {
+            let mut seen = HashSet::new();
+            let repeats = designs.rows[range.clone()]
+                .iter()
+                .any(|row| !seen.insert(key(&designs, row, i, &at_start)));
+            !args.fresh && sys.slaves[i].info().can_get_and_set_state && repeats
+        })
+        .collect();
+    let job = Job {
+        plan,
+        designs,
+        range,
+        metrics,
+        signals,
+        metric_signals,
+        cache_slave,
+        fresh: args.fresh,
+    };
+    let total = job.range.len();
+    let threads = args
+        .threads
+        .unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        })
+        .clamp(1, total.max(1));
+
+    let mut header = vec!["design".to_string()];
+    header.extend(job.designs.columns.iter().map(|c| c.path.clone()));
+    header.extend(job.metrics.iter().map(|m| m.name.clone()));
+    header.push("error".into());
+    let mut csv = csv::Writer::from_writer(open_output(&args.out)?);
+    csv.write_record(&header)?;
+    let output = Mutex::new(Output {
+        csv,
+        pending: BTreeMap::new(),
+        next: job.range.start,
+        failed: 0,
+    });
+    // Guided self-scheduling: a thread takes the next contiguous block of
+    // designs, half the remaining work divided among the threads (at least
+    // one design), in whole levels of the grid's outermost factor while
+    // that is larger: contiguous designs share more FMU values (more saved
+    // states restored), shrinking blocks keep the threads busy to the end.
+    let next = Mutex::new(job.range.start);
+    let level = job.designs.block;
+    let claim = || -> Option<std::ops::Range<usize>> {
+        let mut n = next.lock().unwrap_or_else(|e| e.into_inner());
+        let remaining = job.range.end - *n;
+        if remaining == 0 {
+            return None;
+        }
+        let mut take = remaining.div_ceil(2 * threads).max(1);
+        if take > level {
+            take = take.next_multiple_of(level).min(remaining);
+        }
+        let block = *n..*n + take;
+        *n += take;
+        Some(block)
+    };
+    let abort = AtomicBool::new(false);
+    // Drawn only when stderr is a terminal (indicatif hides it otherwise).
+    let bar = master::progress_bar(
+        total as u64,
+        "designs",
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    bar.set_message("sweep");
+    let work = |mut worker: Worker| -> Result<Timing> {
+        while let Some(block) = claim() {
+            for d in block {
+                if abort.load(Ordering::Relaxed) {
+                    return Ok(worker.timing);
+                }
+                let result = worker.run(&job.designs.rows[d]);
+                let row = row_text(&job, d, &result);
+                let mut out = output.lock().unwrap_or_else(|e| e.into_inner());
+                if result.is_err() {
+                    out.failed += 1;
+                }
+                if let Err(e) = out.put(d, row) {
+                    abort.store(true, Ordering::Relaxed);
+                    return Err(e);
+                }
+                drop(out);
+                bar.inc(1);
+            }
+        }
+        Ok(worker.timing)
+    };
+    let timings: Vec<Result<Timing>> = std::thread::scope(|s| {
+        let handles: Vec<_> = (1..threads)
+            .map(|_| {
+                s.spawn(|| {
+                    let t = Instant::now();
+                    let prepared = prepare(args)
+                        .and_then(|(sys, inputs)| Worker::new(sys, inputs, &job, t.elapsed()));
+                    match prepared {
+                        Ok(worker) => work(worker),
+                        Err(e) => {
+                            abort.store(true, Ordering::Relaxed);
+                            Err(e)
+                        }
+                    }
+                })
+            })
+            .collect();
+        // The main thread works too, on the system it has loaded.
+        let mine = Worker::new(sys, inputs, &job, loading)
+            .and_then(|w| work(w).inspect_err(|_| abort.store(true, Ordering::Relaxed)));
+        let mut all = vec![mine];
+        all.extend(handles.into_iter().map(|h| {
+            h.join()
+                .unwrap_or_else(|_| Err(anyhow::anyhow!("a sweep thread panicked")))
+        }));
+        all
+    });
+    bar.finish_and_clear();
+    let mut timing = Timing::default();
+    for t in timings {
+        timing.add(&t?);
+    }
+    let mut out = output.into_inner().unwrap_or_else(|e| e.into_inner());
+    out.csv.flush()?;
+    let wall = started.elapsed().as_secs_f64();
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    let per = |d: Duration| ms(d) / total.max(1) as f64;
+    eprintln!(
+        "sweep: {total} designs ({}{}) of {} on {threads} thread(s) in {wall:.3} s = {:.1} designs/s; {} failed; \
+         per design: reset {:.3} ms, initialisation {:.3} ms ({} FMU initialisations, {} restored from saved states), \
+         steps {:.3} ms, metrics {:.3} ms; loading {:.1} ms per thread",
+        job.designs.description,
+        if total == job.designs.rows.len() {
+            String::new()
+        } else {
+            format!(", designs {}..{}", job.range.start, job.range.end)
+        },
+        args.file.display(),
+        total as f64 / wall,
+        out.failed,
+        per(timing.resetting),
+        per(timing.initialisation),
+        timing.initialised,
+        timing.restored,
+        per(timing.steps),
+        per(timing.metrics),
+        ms(timing.loading) / threads as f64,
+    );
+    Ok(())
 }

@@ -223,32 +223,44 @@ impl System {
         })
     }
 
+    /// A variable the master may give a value: a parameter or an input that
+    /// no connection drives (a driven input's value would be overwritten).
+    pub fn settable(&self, path: &str) -> Result<(usize, VarInfo)> {
+        let (i, var) = self.resolve(path.trim())?;
+        let var = var.clone();
+        values::check_settable(&var)?;
+        if let Some(l) = self.driver_of(i, var.vr) {
+            let from = &self.slaves[l.from.0].name;
+            bail!(
+                "{}.{} is driven by {from}.{}; a value set here would be overwritten",
+                self.slaves[i].name,
+                var.name,
+                l.from.1.name
+            );
+        }
+        Ok((i, var))
+    }
+
+    /// `text` as a value of `var` of slave `i`, with an error naming both.
+    pub fn parse_value(&self, i: usize, var: &VarInfo, text: &str) -> Result<Value> {
+        values::parse(var, text).with_context(|| {
+            format!(
+                "{} is {} of {}",
+                var.name,
+                var.describe(),
+                self.slaves[i].label()
+            )
+        })
+    }
+
     /// Apply a `--set path=value` override after the file's own values.
     pub fn add_override(&mut self, text: &str) -> Result<()> {
         let (path, value) = text
             .split_once('=')
             .ok_or_else(|| anyhow!("--set {text}: expected component.variable=value"))?;
         let context = || format!("--set {text}");
-        let (i, var) = self.resolve(path.trim()).with_context(context)?;
-        let var = var.clone();
-        values::check_settable(&var).with_context(context)?;
-        if let Some(l) = self.driver_of(i, var.vr) {
-            let from = &self.slaves[l.from.0].name;
-            bail!(
-                "--set {text}: {}.{} is driven by {from}.{}; a value set here would be overwritten",
-                self.slaves[i].name,
-                var.name,
-                l.from.1.name
-            );
-        }
-        let v = values::parse(&var, value).with_context(|| {
-            format!(
-                "--set {text}: {} is {} of {}",
-                var.name,
-                var.describe(),
-                self.slaves[i].label()
-            )
-        })?;
+        let (i, var) = self.settable(path).with_context(context)?;
+        let v = self.parse_value(i, &var, value).with_context(context)?;
         self.parameters.push((i, var, v));
         Ok(())
     }

@@ -1,0 +1,134 @@
+"""Sweep throughput, measured in one run: designs per second of
+`actuator-fmus sweep` on 1 and 2 threads and of the Dask entry point
+(scripts/perf/dask_sweep.py) on a LocalCluster of 2 single-threaded worker
+processes, for the E2 loop (HydraulicForceLoop.ssp) and the SEA loop
+(SeaImpedanceLoop.ssp), 1000 designs each; the ratios; the Dask overhead
+per design; and where one design's time goes (the sweep's own timing line,
+reused instances against --fresh ones).
+
+    .venv/bin/python scripts/perf/sweep_benchmark.py [--designs 1000] [--repeat 3]
+
+Each wall time is the best of --repeat rounds, each round running the three
+in turn (the machine is shared; the load average is printed). Dask
+overhead per design = 2 x (Dask wall - 2-thread wall) / designs: the core
+time Dask adds to the same designs on the same two cores (tasks, transfers,
+one runner process per chunk loading the system), against the time of one
+design on one thread (1-thread wall / designs).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "scripts" / "perf"))
+import dask_sweep  # noqa: E402
+
+RUNNER = str(ROOT / "target" / "release" / "actuator-fmus")
+
+
+def loops(n: int) -> dict[str, list[str]]:
+    a = max(2, round(math.sqrt(n * 40 / 25)))
+    b = max(2, n // a)
+    return {
+        "E2 (HydraulicForceLoop, 0.3 s)": [
+            str(ROOT / "dist" / "HydraulicForceLoop.ssp"),
+            "--vary", f"ctrl.compensation_gain=0:1:{a}", "--vary", f"plant.load_mass=25:100:{b}",
+            "--metric", "settling_time(plant.force,reference.signal)",
+            "--metric", "overshoot(plant.force,reference.signal)"],
+        "SEA (SeaImpedanceLoop, 0.5 s)": [
+            str(ROOT / "dist" / "SeaImpedanceLoop.ssp"),
+            "--vary", f"ctrl.natural_frequency=10:20:{a}", "--vary", f"ctrl.gain_scale=0.5:1.2:{b}",
+            "--metric", "overshoot(plant.joint_angle,reference.signal)",
+            "--metric", "settling_time(plant.joint_angle,reference.signal)"],
+    }
+
+
+TIMING = re.compile(
+    r"sweep: (?P<n>\d+) designs .* in (?P<wall>[\d.]+) s = [\d.]+ designs/s; (?P<failed>\d+) failed; "
+    r"per design: reset (?P<reset>[\d.]+) ms, initialisation (?P<init>[\d.]+) ms \((?P<inits>\d+) FMU "
+    r"initialisations, (?P<restored>\d+) restored from saved states\), steps (?P<steps>[\d.]+) ms, "
+    r"metrics (?P<metrics>[\d.]+) ms; loading (?P<loading>[\d.]+) ms per thread")
+
+
+def thread_sweep(args: list[str], threads: int, *extra: str) -> tuple[float, dict, str]:
+    t0 = time.perf_counter()
+    r = subprocess.run([RUNNER, "sweep", *args, "--threads", str(threads), *extra],
+                       capture_output=True, text=True, check=True)
+    wall = time.perf_counter() - t0
+    m = TIMING.search(r.stderr)
+    if not m:
+        raise RuntimeError(f"no timing line in: {r.stderr[-500:]}")
+    return wall, {k: float(v) for k, v in m.groupdict().items()}, r.stdout
+
+
+def load() -> str:
+    return " ".join(Path("/proc/loadavg").read_text().split()[:3])
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--designs", type=int, default=1000)
+    p.add_argument("--repeat", type=int, default=3)
+    a = p.parse_args(argv)
+    from dask.distributed import Client, LocalCluster
+
+    print(f"load average at start: {load()}")
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        client.submit(lambda: 0).result()  # workers up
+        for name, args in loops(a.designs).items():
+            one, two, dask = [], [], []
+            for _ in range(a.repeat):
+                one.append(thread_sweep(args, 1))
+                two.append(thread_sweep(args, 2))
+                t0 = time.perf_counter()
+                text = dask_sweep.sweep(client, args, RUNNER)
+                dask.append((time.perf_counter() - t0, text))
+            w1, t1, csv1 = min(one, key=lambda r: r[0])
+            w2, t2, csv2 = min(two, key=lambda r: r[0])
+            wd, text = min(dask, key=lambda r: r[0])
+            n = int(t1["n"])
+            assert csv1 == csv2 == text, f"{name}: the sweeps' CSVs differ"
+            # Fresh instances for every design, on a tenth of the designs.
+            fresh_args = [*args, "--range", f"0:{max(1, n // 10)}"]
+            fresh, reused = [], []
+            for _ in range(a.repeat):
+                fresh.append(thread_sweep(fresh_args, 1, "--fresh"))
+                reused.append(thread_sweep(fresh_args, 1))
+            wf, tf, _ = min(fresh, key=lambda r: r[0])
+            wr, tr, _ = min(reused, key=lambda r: r[0])
+            per1 = w1 / n * 1e3
+            overhead = 2 * (wd - w2) / n * 1e3
+            print(f"\n{name}: {n} designs ({int(t1['failed'])} failed), one CSV, identical from all three "
+                  f"(load average after these runs: {load()})")
+            print(f"  1 thread          {w1:6.2f} s  {n / w1:7.1f} designs/s")
+            print(f"  2 threads         {w2:6.2f} s  {n / w2:7.1f} designs/s  = {w1 / w2:.2f} x 1 thread")
+            print(f"  Dask, 2 workers   {wd:6.2f} s  {n / wd:7.1f} designs/s  = {w1 / wd:.2f} x 1 thread, "
+                  f"{w2 / wd:.2f} x 2 threads")
+            print(f"  Dask overhead per design: {overhead:.3f} ms = {overhead / per1 * 100:.1f} % of one design "
+                  f"({per1:.3f} ms on 1 thread; negative: Dask was the faster)")
+            k = len(dask_sweep.guided_chunks(n, 2, n // int(args[2].rsplit(":", 1)[1])))
+            loading = (k + 1) * t1["loading"] / n
+            print(f"    of which loading the system in the {k} chunk processes and the list task: "
+                  f"{k + 1} x {t1['loading']:.1f} ms = {loading:.3f} ms per design = {loading / per1 * 100:.1f} %")
+            print(f"  one design (1 thread, reused instances): reset {t1['reset']:.3f} ms, initialisation "
+                  f"{t1['init']:.3f} ms ({int(t1['inits'])} FMU initialisations, {int(t1['restored'])} restored), "
+                  f"steps {t1['steps']:.3f} ms, metrics {t1['metrics']:.3f} ms; loading {t1['loading']:.1f} ms "
+                  f"once per thread")
+            m = int(tf["n"])
+            print(f"  first {m} designs, fresh instances: {wf / m * 1e3:.2f} ms per design (initialisation "
+                  f"{tf['init']:.3f} ms); reused: {wr / m * 1e3:.2f} ms (initialisation {tr['init']:.3f} ms) "
+                  f"= {wf / wr:.2f} x faster")
+    print(f"\nload average at the end: {load()}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
