@@ -4,8 +4,8 @@
 # then the design study (two sweeps of 1200 designs, a few seconds), then
 # write OUT_DIR/index.html. Needs scripts/build.sh to have run.
 # scripts/main.sh runs it on report/; tests/python/test_report.py on a
-# temporary folder, where the design study runs small (8 x 6 designs per
-# map: pytest sets PYTEST_CURRENT_TEST; DESIGN_STUDY=full|small chooses).
+# temporary folder with DESIGN_STUDY=small (8 x 6 designs per map; the
+# default is full).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 out=${1:-report}
@@ -20,6 +20,5 @@ run scripts/experiments/hydraulic_characterisation.py dist/HydraulicActuator.fmu
 run scripts/experiments/sea_figures.py target/release/actuator-fmus "$out"
 run scripts/experiments/sea_cosim_figures.py dist "$out"
 run scripts/experiments/seed000_figures.py target/release/actuator-fmus dist "$out"
-if [ -n "${PYTEST_CURRENT_TEST:-}" ]; then size=${DESIGN_STUDY:-small}; else size=${DESIGN_STUDY:-full}; fi
-run scripts/experiments/design_study.py target/release/actuator-fmus dist "$out" --size "$size"
+run scripts/experiments/design_study.py target/release/actuator-fmus dist "$out" --size "${DESIGN_STUDY:-full}"
 "$py" scripts/experiments/report.py "$out"

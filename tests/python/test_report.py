@@ -15,6 +15,7 @@ depend on an earlier main job. Then:
   a copy with one PNG removed is reported broken, so the check can fail.
 """
 
+import os
 import shutil
 import subprocess
 import tempfile
@@ -46,8 +47,10 @@ def report(tmp_path_factory):
         if not f.exists():
             pytest.fail(f"{f} missing: run scripts/build.sh")
     out = tmp_path_factory.mktemp("report")
+    # The design study's small maps (8 x 6 designs) keep this test short.
+    env = dict(os.environ, DESIGN_STUDY="small")
     r = subprocess.run([str(ROOT / "scripts" / "experiments" / "run_all.sh"), str(out)],
-                       capture_output=True, text=True, timeout=600)
+                       capture_output=True, text=True, timeout=600, env=env)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-4000:]
     assert (out / "index.html").exists()
     return out
