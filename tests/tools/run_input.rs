@@ -3,38 +3,18 @@
 //! bit; linear and hold interpolation between rows give what they say;
 //! every malformed file is a one-line error.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn dist(name: &str) -> PathBuf {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../dist")
-        .join(name);
-    assert!(
-        path.exists(),
-        "{} missing: run scripts/build.sh",
-        path.display()
-    );
-    path
-}
+use std::process::Output;
+
+use common::dist;
 
 fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_actuator-fmus"))
-        .arg("run")
-        .args(args)
-        .env("RUST_BACKTRACE", "1")
-        .output()
-        .expect("binary runs")
+    common::command("run", args)
 }
 
 fn ok(args: &[&str]) -> String {
-    let o = run(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout).unwrap()
+    common::ok("run", args)
 }
 
 /// The CSV's columns as text, by header.

@@ -3,34 +3,18 @@
 //! both master orders agree closely, overrides take effect, and every error
 //! is one clear line with a non-zero exit and no panic or backtrace.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+
+use std::process::Output;
+
+use common::dist;
 
 use actuator_fmus::control::sea_gains::critically_damped_gains;
 use actuator_fmus::control::sea_loop::{LoopDynamics, SeaLoop};
 use actuator_fmus::physics::sea;
 
-fn dist(name: &str) -> PathBuf {
-    // The tools crate sits one level below the repository root.
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../dist")
-        .join(name);
-    assert!(
-        path.exists(),
-        "{} missing: run scripts/build.sh",
-        path.display()
-    );
-    path
-}
-
-/// Run the binary with a backtrace requested, as a user's shell may have it.
 fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_actuator-fmus"))
-        .arg("run")
-        .args(args)
-        .env("RUST_BACKTRACE", "1")
-        .output()
-        .expect("binary runs")
+    common::command("run", args)
 }
 
 struct Csv {

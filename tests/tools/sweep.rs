@@ -7,39 +7,19 @@
 //! The metrics themselves are checked against numpy on the recorded
 //! signals in tests/python/test_sweep.py.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn dist(name: &str) -> PathBuf {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../dist")
-        .join(name);
-    assert!(
-        path.exists(),
-        "{} missing: run scripts/build.sh",
-        path.display()
-    );
-    path
-}
+use std::process::Output;
+
+use common::dist;
 
 fn sweep(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_actuator-fmus"))
-        .arg("sweep")
-        .args(args)
-        .env("RUST_BACKTRACE", "1")
-        .output()
-        .expect("binary runs")
+    common::command("sweep", args)
 }
 
 /// Standard output of a sweep that must succeed.
 fn ok(args: &[&str]) -> String {
-    let o = sweep(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout).unwrap()
+    common::ok("sweep", args)
 }
 
 fn rows(csv: &str) -> Vec<Vec<String>> {
