@@ -99,27 +99,53 @@ pub fn write_fmu(entry: &FmuEntry, lib_dir: &Path, out_dir: &Path) -> Result<Pat
     std::fs::create_dir_all(out_dir)
         .with_context(|| format!("cannot create {}", out_dir.display()))?;
     let path = out_dir.join(format!("{}.fmu", entry.name));
-    let file = std::fs::File::create(&path)
-        .with_context(|| format!("cannot create {}", path.display()))?;
+    let files = [
+        Member::deflated("modelDescription.xml", (entry.model_description)()),
+        Member::deflated(format!("binaries/linux64/{}.so", entry.name), binary),
+        Member::deflated("documentation/index.html", (entry.documentation)()),
+    ];
+    write_zip(&path, files)?;
+    Ok(path)
+}
+
+/// One file of an archive.
+pub(crate) struct Member {
+    pub name: String,
+    pub data: Vec<u8>,
+    /// Store without compressing (for what is compressed already).
+    pub stored: bool,
+}
+
+impl Member {
+    pub fn deflated(name: impl Into<String>, data: impl Into<Vec<u8>>) -> Self {
+        Member {
+            name: name.into(),
+            data: data.into(),
+            stored: false,
+        }
+    }
+
+    pub fn stored(name: impl Into<String>, data: impl Into<Vec<u8>>) -> Self {
+        Member {
+            stored: true,
+            ..Member::deflated(name, data)
+        }
+    }
+}
+
+/// Write a zip archive (an .fmu or an .ssp) of `members`, files readable by all.
+pub(crate) fn write_zip(path: &Path, members: impl IntoIterator<Item = Member>) -> Result<()> {
+    let file =
+        std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
-    let opts = zip::write::SimpleFileOptions::default()
+    let deflated = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644);
-    let files: [(String, Vec<u8>); 3] = [
-        (
-            "modelDescription.xml".into(),
-            (entry.model_description)().into_bytes(),
-        ),
-        (format!("binaries/linux64/{}.so", entry.name), binary),
-        (
-            "documentation/index.html".into(),
-            (entry.documentation)().into_bytes(),
-        ),
-    ];
-    for (name, data) in files {
-        zip.start_file(name.as_str(), opts)?;
-        zip.write_all(&data)?;
+    let stored = deflated.compression_method(zip::CompressionMethod::Stored);
+    for m in members {
+        zip.start_file(m.name.as_str(), if m.stored { stored } else { deflated })?;
+        zip.write_all(&m.data)?;
     }
     zip.finish()?;
-    Ok(path)
+    Ok(())
 }

@@ -5,7 +5,6 @@
 //! parameter values as one SSV set, resources/parameters.ssv.
 
 use std::collections::HashMap;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
@@ -13,6 +12,8 @@ use anyhow::{bail, Context, Result};
 pub use super::ssd_schema::{MASTER_ANNOTATION, OSP_ANNOTATION, SSV_PATH};
 use actuator_fmus::fmi2::{Causality, Enumeration, FmuModel, Kind};
 use actuator_fmus::units::Unit;
+
+use super::{write_zip, Member};
 
 /// A parameter value in a system description (SSV types).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -279,16 +280,10 @@ pub fn write_ssp(spec: &SystemSpec, fmu_dir: &Path, out_dir: &Path) -> Result<Pa
     let ssd = spec.ssd_xml()?;
     let ssv = spec.ssv_xml()?;
     let path = out_dir.join(format!("{}.ssp", spec.name));
-    let file = std::fs::File::create(&path)
-        .with_context(|| format!("cannot create {}", path.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let opts = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .unix_permissions(0o644);
-    zip.start_file("SystemStructure.ssd", opts)?;
-    zip.write_all(ssd.as_bytes())?;
-    zip.start_file(SSV_PATH, opts)?;
-    zip.write_all(ssv.as_bytes())?;
+    let mut members = vec![
+        Member::deflated("SystemStructure.ssd", ssd),
+        Member::deflated(SSV_PATH, ssv),
+    ];
     let mut fmus: Vec<&str> = spec.components.iter().map(|c| c.fmu).collect();
     fmus.sort_unstable();
     fmus.dedup();
@@ -297,11 +292,9 @@ pub fn write_ssp(spec: &SystemSpec, fmu_dir: &Path, out_dir: &Path) -> Result<Pa
         let bytes = std::fs::read(&src)
             .with_context(|| format!("cannot read {} (package the FMUs first)", src.display()))?;
         // Already deflated inside: storing it again saves the time.
-        let stored = opts.compression_method(zip::CompressionMethod::Stored);
-        zip.start_file(format!("resources/{fmu}.fmu"), stored)?;
-        zip.write_all(&bytes)?;
+        members.push(Member::stored(format!("resources/{fmu}.fmu"), bytes));
     }
-    zip.finish()?;
+    write_zip(&path, members)?;
     Ok(path)
 }
 
