@@ -2,20 +2,28 @@
 //! native caller through the runtime (inputs varying every step), one
 //! set/doStep(0.1 ms)/get round trip through the C ABI, and a whole 0.3 s E2
 //! closed loop (HydraulicForceController + HydraulicActuator, 3000 steps of
-//! 0.1 ms, Jacobi, in process). See docs/performance.md for the figures.
+//! 0.1 ms, Jacobi, in process); HydraulicActuator with every effect on, and
+//! its integrators (Dormand–Prince, ROS34PW2, the ode_solvers crate's
+//! Dopri5) on the same equations near standstill, where friction makes them
+//! stiff. See docs/performance.md for the figures.
 
 use std::ffi::CString;
 use std::ptr::null_mut;
 use std::time::Duration;
 
 use actuator_fmus::fmi2::abi;
+use actuator_fmus::fmi2::instance::Simulation;
 use actuator_fmus::fmi2::instance::Value;
 use actuator_fmus::fmi2::{BaseType, Causality, FmuModel, Instance, Kind};
 use actuator_fmus::fmi_sys::fmi2::*;
+use actuator_fmus::models::hydraulic_actuator::TOLERANCES;
 use actuator_fmus::models::{
     for_each_fmu, FmuVisitor, HydraulicActuator, HydraulicForceController,
 };
+use actuator_fmus::physics::hydraulic::Inputs;
+use actuator_fmus::solver::{self, rosenbrock, StepControl};
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
+use ode_solvers::{OutputType, SVector, System};
 
 fn real_vrs<M: FmuModel>(causality: Causality) -> Vec<u32> {
     M::variables()
@@ -206,6 +214,254 @@ fn amplitude(name: &str) -> f64 {
     }
 }
 
+/// Every effect on (as tests/hydraulic_extensions.rs): underlap, leakage,
+/// relief valves, 0.5 % air, Coulomb, Stribeck and seal friction, a tank
+/// pressure, and start_in_equilibrium.
+const EVERY_EFFECT: [(&str, f64); 9] = [
+    ("valve_underlap", 0.02),
+    ("piston_leakage", 1e-13),
+    ("relief_pressure", 20e6),
+    ("air_fraction", 0.005),
+    ("coulomb_friction", 50.0),
+    ("breakaway_friction", 75.0),
+    ("breakaway_velocity", 1e-3),
+    ("friction_pressure_coefficient", 1e-6),
+    ("tank_pressure", 2e5),
+];
+
+/// The light-load variant: 1 kg, F_C 100 N, F_brk 150 N, v_brk 0.1 mm/s
+/// (the friction damper F_C/v_Coul is 1e7 N.s/m on 1 kg).
+const LIGHT_LOAD: [(&str, f64); 4] = [
+    ("load_mass", 1.0),
+    ("coulomb_friction", 100.0),
+    ("breakaway_friction", 150.0),
+    ("breakaway_velocity", 1e-4),
+];
+
+/// Near standstill: a small slow valve command and an oscillating
+/// external force, so that the load sticks and slips.
+fn stick_slip(t: f64) -> (f64, f64) {
+    let w = 2.0 * std::f64::consts::PI;
+    (0.01 * (w * 2.0 * t).sin(), 100.0 * (w * 3.0 * t).sin())
+}
+
+fn every_effect(light: bool) -> Vec<(&'static str, f64)> {
+    let mut reals = EVERY_EFFECT.to_vec();
+    if light {
+        reals.extend(LIGHT_LOAD);
+    }
+    reals
+}
+
+/// HydraulicActuator with `reals` and start_in_equilibrium, initialised, in process.
+fn hydraulic_instance(reals: &[(&str, f64)]) -> Box<Instance<Pl>> {
+    let mut inst = Instance::<Pl>::in_process("bench");
+    inst.enter_initialization_mode().unwrap();
+    for (name, x) in reals {
+        inst.set(BaseType::Real, &[vr::<Pl>(name)], |_| Value::Real(*x))
+            .unwrap();
+    }
+    inst.set(
+        BaseType::Boolean,
+        &[vr::<Pl>("start_in_equilibrium")],
+        |_| Value::Boolean(true),
+    )
+    .unwrap();
+    inst.exit_initialization_mode().unwrap();
+    inst
+}
+
+fn bench_every_effect(c: &mut Criterion) {
+    let valve = vr::<Pl>("valve_command");
+    let force = vr::<Pl>("external_force");
+    for h in [1e-4, 1e-3] {
+        c.bench_function(
+            &format!("HydraulicActuator every effect doStep {} ms", h * 1e3),
+            |b| {
+                let mut inst = hydraulic_instance(&EVERY_EFFECT);
+                let mut t = 0.0;
+                b.iter(|| {
+                    let u = square(t, 0.1);
+                    inst.set(BaseType::Real, &[valve], |_| Value::Real(u))
+                        .unwrap();
+                    inst.do_step(t, h).unwrap();
+                    t += h;
+                });
+            },
+        );
+    }
+    for (name, light) in [("", false), (", 1 kg load", true)] {
+        c.bench_function(
+            &format!("HydraulicActuator every effect near standstill{name} doStep 0.1 ms"),
+            |b| {
+                let mut inst = hydraulic_instance(&every_effect(light));
+                let (mut t, h) = (0.0, 1e-4);
+                b.iter(|| {
+                    let (u, f) = stick_slip(t);
+                    inst.set(BaseType::Real, &[valve, force], |i| Value::Real([u, f][i]))
+                        .unwrap();
+                    inst.do_step(t, h).unwrap();
+                    t += h;
+                });
+            },
+        );
+    }
+}
+
+/// The hydraulic equations for ode_solvers, in states scaled by the
+/// absolute tolerances (y = z atol) so that its scalar atol = 1 and rtol
+/// give the same error norm as TOLERANCES.
+struct Scaled {
+    m: HydraulicActuator,
+}
+
+impl System<f64, SVector<f64, 6>> for Scaled {
+    fn system(&self, _t: f64, z: &SVector<f64, 6>, dz: &mut SVector<f64, 6>) {
+        let atol = TOLERANCES.atol;
+        let s: [f64; 6] = std::array::from_fn(|i| z[i] * atol[i]);
+        let d = self.m.p.derivatives(&self.m.e, &self.m.u, &s);
+        for i in 0..6 {
+            dz[i] = d[i] / atol[i];
+        }
+    }
+}
+
+/// An integrator advancing the model over a communication step.
+#[derive(Clone, Copy)]
+enum Method {
+    DormandPrince,
+    Rosenbrock,
+    OdeSolvers,
+}
+
+fn advance(m: &mut HydraulicActuator, ctl: &mut StepControl, method: Method, t: f64, h: f64) {
+    let (p, e, u) = (m.p, m.e, m.u);
+    match method {
+        Method::DormandPrince => solver::integrate(
+            |_, s| p.derivatives(&e, &u, s),
+            |s| p.project(&e, s),
+            t,
+            t + h,
+            &mut m.s,
+            ctl,
+            &TOLERANCES,
+        )
+        .unwrap(),
+        Method::Rosenbrock => rosenbrock::integrate(
+            |s| p.derivatives(&e, &u, s),
+            |s| p.stiff_diagonal(&e, s),
+            |s| p.project(&e, s),
+            t,
+            t + h,
+            &mut m.s,
+            ctl,
+            &TOLERANCES,
+        )
+        .unwrap(),
+        Method::OdeSolvers => {
+            // No projection: the commands keep the spool inside its travel,
+            // and the cavitation floor (pure oil) is held by the equations'
+            // zero derivative there. As a user calls it per communication
+            // step: a new stepper each call, its first step chosen by the crate.
+            let atol = TOLERANCES.atol;
+            let z = SVector::<f64, 6>::from_fn(|i, _| m.s[i] / atol[i]);
+            let mut stepper = ode_solvers::Dopri5::from_param(
+                Scaled { m: m.clone() },
+                t,
+                t + h,
+                h,
+                z,
+                TOLERANCES.rtol,
+                1.0,
+                0.9,
+                0.04,
+                0.2,
+                10.0,
+                TOLERANCES.max_step,
+                0.0,
+                u32::MAX,
+                u32::MAX,
+                OutputType::Sparse,
+            );
+            stepper.integrate().unwrap();
+            let z = stepper.y_out().last().unwrap();
+            for i in 0..6 {
+                m.s[i] = z[i] * atol[i];
+            }
+        }
+    }
+}
+
+/// (valve command, external force) at time t.
+type Schedule = fn(f64) -> (f64, f64);
+/// Parameter values by name.
+type Parameters = Vec<(&'static str, f64)>;
+
+/// The integrators on the same equations: one iteration is a whole 0.5 s
+/// run (5000 communication steps of 0.1 ms from the start), so that every
+/// phase of it (sticking and slipping near standstill) is in each sample;
+/// docs/performance.md divides by 5000. The defaults with the 2.5 Hz square
+/// wave of the doStep benches, and every effect on near standstill.
+fn bench_integrators(c: &mut Criterion) {
+    let square_wave: Schedule = |t| (square(t, 0.1), 0.0);
+    let cases: [(&str, Parameters, bool, Schedule); 3] = [
+        ("defaults, square-wave valve", vec![], false, square_wave),
+        (
+            "every effect near standstill",
+            every_effect(false),
+            true,
+            stick_slip,
+        ),
+        (
+            "every effect near standstill, 1 kg load",
+            every_effect(true),
+            true,
+            stick_slip,
+        ),
+    ];
+    for (name, reals, equilibrium, inputs) in cases {
+        let start = {
+            let mut m = Simulation::<Pl>::with_start_values().model;
+            for (n, x) in reals {
+                let v = Pl::variables().iter().find(|v| v.name == n).unwrap();
+                let Kind::Real { set: Some(set), .. } = v.kind else {
+                    panic!("{n}")
+                };
+                set(&mut m, x);
+            }
+            m.e.start_in_equilibrium = equilibrium;
+            m.initialize().unwrap();
+            m
+        };
+        for (label, method) in [
+            ("Dormand-Prince (ours)", Method::DormandPrince),
+            ("ROS34PW2 (ours)", Method::Rosenbrock),
+            ("ode_solvers Dopri5", Method::OdeSolvers),
+        ] {
+            c.bench_function(
+                &format!("HydraulicActuator {name}, 0.5 s in 0.1 ms steps: {label}"),
+                |b| {
+                    b.iter(|| {
+                        let mut m = start.clone();
+                        let mut ctl = StepControl::default();
+                        let h = 1e-4;
+                        for k in 0..5000 {
+                            let t = k as f64 * h;
+                            let (u, f) = inputs(t);
+                            m.u = Inputs {
+                                valve_command: u,
+                                external_force: f,
+                            };
+                            advance(&mut m, &mut ctl, method, t, h);
+                        }
+                        black_box(m.s)
+                    });
+                },
+            );
+        }
+    }
+}
+
 struct Benches<'a>(&'a mut Criterion);
 
 impl FmuVisitor for Benches<'_> {
@@ -217,6 +473,8 @@ impl FmuVisitor for Benches<'_> {
 
 fn all(c: &mut Criterion) {
     for_each_fmu(&mut Benches(c));
+    bench_every_effect(c);
+    bench_integrators(c);
 
     let f = e2_loop();
     assert!(

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicActuator" guid="{fa552dd8-8967-5350-956b-5b669e0041a2}" description="Valve-controlled asymmetric hydraulic cylinder driving a mass (HyQ HFE joint, seed 000)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicActuator" guid="{26c8d16f-7053-5e68-b73d-ad122fb5d827}" description="Valve-controlled asymmetric hydraulic cylinder driving a mass (HyQ HFE joint, seed 000)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicActuator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -13,6 +13,10 @@
     <Unit name="N.s/m">
       <BaseUnit kg="1" s="-1"/>
     </Unit>
+    <Unit name="N/Pa">
+      <BaseUnit m="2"/>
+      <DisplayUnit name="N/bar" factor="100000"/>
+    </Unit>
     <Unit name="N/m">
       <BaseUnit kg="1" s="-2"/>
       <DisplayUnit name="N/mm" factor="0.001"/>
@@ -21,6 +25,10 @@
       <BaseUnit kg="1" m="-1" s="-2"/>
       <DisplayUnit name="bar" factor="1e-5"/>
       <DisplayUnit name="MPa" factor="1e-6"/>
+    </Unit>
+    <Unit name="W">
+      <BaseUnit kg="1" m="2" s="-3"/>
+      <DisplayUnit name="kW" factor="0.001"/>
     </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -42,6 +50,10 @@
       <DisplayUnit name="cm3" factor="1000000"/>
       <DisplayUnit name="l" factor="1000"/>
     </Unit>
+    <Unit name="m3/(s.Pa)">
+      <BaseUnit kg="-1" m="4" s="1"/>
+      <DisplayUnit name="l/(min.bar)" factor="6e9"/>
+    </Unit>
     <Unit name="m3/s">
       <BaseUnit m="3" s="-1"/>
       <DisplayUnit name="l/min" factor="60000"/>
@@ -62,11 +74,17 @@
     <SimpleType name="TranslationalDampingConstant">
       <Real quantity="TranslationalDampingConstant" unit="N.s/m"/>
     </SimpleType>
+    <SimpleType name="ForcePressureCoefficient">
+      <Real quantity="ForcePressureCoefficient" unit="N/Pa"/>
+    </SimpleType>
     <SimpleType name="TranslationalSpringConstant">
       <Real quantity="TranslationalSpringConstant" unit="N/m"/>
     </SimpleType>
     <SimpleType name="Pressure">
       <Real quantity="Pressure" unit="Pa"/>
+    </SimpleType>
+    <SimpleType name="Power">
+      <Real quantity="Power" unit="W"/>
     </SimpleType>
     <SimpleType name="Mass">
       <Real quantity="Mass" unit="kg"/>
@@ -82,6 +100,9 @@
     </SimpleType>
     <SimpleType name="Volume">
       <Real quantity="Volume" unit="m3"/>
+    </SimpleType>
+    <SimpleType name="FlowPressureCoefficient">
+      <Real quantity="FlowPressureCoefficient" unit="m3/(s.Pa)"/>
     </SimpleType>
     <SimpleType name="VolumeFlowRate">
       <Real quantity="VolumeFlowRate" unit="m3/s"/>
@@ -122,8 +143,20 @@
     <ScalarVariable name="spool_position" valueReference="15" description="Normalised spool position x_s in [-1, 1]" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Dimensionless" unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="hydraulic_stiffness" valueReference="16" description="Hydraulic stiffness K_th A_e = beta A_a^2 (1/V_a + alpha^2/V_b), seed 000 H(12,14)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="hydraulic_stiffness" valueReference="16" description="Hydraulic stiffness A_a^2 beta_eff(p_a)/V_a + A_b^2 beta_eff(p_b)/V_b; with pure oil K_th A_e = beta A_a^2 (1/V_a + alpha^2/V_b), seed 000 H(12,14)" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="TranslationalSpringConstant" unit="N/m" displayUnit="N/mm"/>
+    </ScalarVariable>
+    <ScalarVariable name="supply_flow" valueReference="17" description="Flow drawn from the supply port, Q_P = Q_PA + Q_PB" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="VolumeFlowRate" unit="m3/s" displayUnit="l/min"/>
+    </ScalarVariable>
+    <ScalarVariable name="tank_flow" valueReference="18" description="Flow returned to the tank port, Q_T = Q_AT + Q_BT + Q_RA + Q_RB" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="VolumeFlowRate" unit="m3/s" displayUnit="l/min"/>
+    </ScalarVariable>
+    <ScalarVariable name="hydraulic_power" valueReference="19" description="Hydraulic power taken from the supply, p_s Q_P - p_t Q_T" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Power" unit="W"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction_force" valueReference="20" description="Rod friction F_fr (Coulomb, Stribeck and seal friction), opposing the velocity" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
     </ScalarVariable>
     <ScalarVariable name="piston_diameter" valueReference="100" description="Piston diameter d_p; A_a = pi d_p^2 / 4" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Position" unit="m" displayUnit="mm" start="0.016" min="2.2250738585072014e-308"/>
@@ -143,10 +176,10 @@
     <ScalarVariable name="bulk_modulus" valueReference="105" description="Effective bulk modulus beta of the oil" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="1.3e9" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="supply_pressure" valueReference="106" description="Supply pressure p_s, gauge" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="supply_pressure" valueReference="106" description="Supply pressure p_s, gauge" causality="input" variability="continuous">
       <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="1.6e7"/>
     </ScalarVariable>
-    <ScalarVariable name="tank_pressure" valueReference="107" description="Tank (return) pressure p_t, gauge" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tank_pressure" valueReference="107" description="Tank (return) pressure p_t, gauge" causality="input" variability="continuous">
       <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="0" min="-100000"/>
     </ScalarVariable>
     <ScalarVariable name="nominal_flow" valueReference="108" description="Rated flow Q_n of one metering edge at nominal_pressure_drop (Moog E024: 2.5 l/min)" causality="parameter" variability="fixed" initial="exact">
@@ -176,7 +209,43 @@
     <ScalarVariable name="pressure_b_start" valueReference="116" description="Initial pressure in chamber B; chamber A starts at alpha * pressure_b_start so F(0) = 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="8000000" min="-100000"/>
     </ScalarVariable>
-    <ScalarVariable name="pressure_a_start" valueReference="200" description="Initial pressure in chamber A, alpha * pressure_b_start" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="valve_underlap" valueReference="120" description="Spool underlap x_u as a fraction of the spool travel: &gt; 0 underlapped (leaks Q_null = 2 K_v x_u sqrt((p_s - p_t)/2) at null), &lt; 0 overlapped (dead band |x_s| &lt; -x_u), 0 critically centred" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Dimensionless" unit="1" start="0" min="-1" max="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="piston_leakage" valueReference="121" description="Cross-piston leakage coefficient C_L: Q_L = C_L (p_a - p_b) from A to B" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="FlowPressureCoefficient" unit="m3/(s.Pa)" displayUnit="l/(min.bar)" start="0" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="relief_pressure" valueReference="122" description="Cracking pressure p_cr of a relief valve from each chamber to tank; 0 = no relief valves" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="0" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="relief_flow_gain" valueReference="123" description="Relief valve flow gain K_r: Q_R = K_r max(0, p - p_cr)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="FlowPressureCoefficient" unit="m3/(s.Pa)" displayUnit="l/(min.bar)" start="1e-11" min="2.2250738585072014e-308"/>
+    </ScalarVariable>
+    <ScalarVariable name="air_fraction" valueReference="124" description="Entrained free air eps, volume fraction at atmospheric pressure; 0 = pure oil (with the -1 bar cavitation floor)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Dimensionless" unit="1" start="0" min="0" max="0.9999999999999999"/>
+    </ScalarVariable>
+    <ScalarVariable name="coulomb_friction" valueReference="125" description="Coulomb friction F_C of rod and piston seals" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Force" unit="N" start="0" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="breakaway_friction" valueReference="126" description="Breakaway (static) friction F_brk &gt;= coulomb_friction, reached at breakaway_velocity" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Force" unit="N" start="0" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="breakaway_velocity" valueReference="127" description="Breakaway velocity v_brk: peak of the Stribeck curve; v_St = sqrt(2) v_brk, v_Coul = v_brk/10" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Velocity" unit="m/s" displayUnit="mm/s" start="0.001" min="2.2250738585072014e-308"/>
+    </ScalarVariable>
+    <ScalarVariable name="friction_pressure_coefficient" valueReference="128" description="Seal friction per chamber pressure f_p: F_C and F_brk grow by f_p (max(p_a,0) + max(p_b,0))" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="ForcePressureCoefficient" unit="N/Pa" displayUnit="N/bar" start="0" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="end_stop_stiffness" valueReference="129" description="Contact stiffness k_s of the end stops at x = 0 and x = stroke" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="TranslationalSpringConstant" unit="N/m" displayUnit="N/mm" start="1e8" min="2.2250738585072014e-308"/>
+    </ScalarVariable>
+    <ScalarVariable name="end_stop_damping_ratio" valueReference="130" description="Damping ratio zeta_s of the end-stop contact: c_s = 2 zeta_s sqrt(k_s M)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Dimensionless" unit="1" start="0.7" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="start_in_equilibrium" valueReference="131" description="Start with the load at rest: p_a(0) = (A_b p_b(0) - F_ext(0)) / A_a instead of alpha p_b(0) (F(0) = 0)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="pressure_a_start" valueReference="200" description="Initial pressure in chamber A: alpha * pressure_b_start, or with start_in_equilibrium (A_b pressure_b_start - F_ext(0)) / A_a" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Pressure" unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
     <ScalarVariable name="piston_area" valueReference="201" description="Piston area A_a" causality="calculatedParameter" variability="fixed" initial="calculated">
@@ -198,19 +267,27 @@
       <Unknown index="7" dependencies=""/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies="20 21"/>
+      <Unknown index="11" dependencies="20 21"/>
+      <Unknown index="12" dependencies="20 21"/>
+      <Unknown index="13" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="3" dependencies="10 11 26"/>
-      <Unknown index="4" dependencies="25"/>
+      <Unknown index="3" dependencies="14 15 30 42"/>
+      <Unknown index="4" dependencies="29"/>
       <Unknown index="5" dependencies=""/>
-      <Unknown index="6" dependencies="10 11 26"/>
-      <Unknown index="7" dependencies="26"/>
+      <Unknown index="6" dependencies="14 15 30 42"/>
+      <Unknown index="7" dependencies="30"/>
       <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies="10 11 12 13 14 15 25"/>
-      <Unknown index="27" dependencies="10 11 26"/>
-      <Unknown index="28" dependencies="10"/>
-      <Unknown index="29" dependencies="10 11"/>
-      <Unknown index="30" dependencies="10 11"/>
+      <Unknown index="9" dependencies="14 15 16 17 18 19 29 30 35 42"/>
+      <Unknown index="10" dependencies="14 15 20 22 23 30 31 42"/>
+      <Unknown index="11" dependencies="14 15 21 22 23 30 31 33 34 42"/>
+      <Unknown index="12" dependencies="14 15 20 21 22 23 30 31 34 42"/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="43" dependencies="14 15 30 42"/>
+      <Unknown index="44" dependencies="14"/>
+      <Unknown index="45" dependencies="14 15"/>
+      <Unknown index="46" dependencies="14 15"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

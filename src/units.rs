@@ -67,6 +67,21 @@ pub const CUBIC_METRE_PER_SECOND: Unit = unit(
     &[du("l/min", 6e4)],
 );
 pub const KILOGRAM: Unit = unit("kg", "Mass", [1, 0, 0, 0, 0, 0, 0, 0], &[]);
+pub const WATT: Unit = unit("W", "Power", [1, 2, -3, 0, 0, 0, 0, 0], &[du("kW", 1e-3)]);
+/// Flow per pressure difference: leakage and relief-valve coefficients.
+pub const CUBIC_METRE_PER_SECOND_PASCAL: Unit = unit(
+    "m3/(s.Pa)",
+    "FlowPressureCoefficient",
+    [-1, 4, 1, 0, 0, 0, 0, 0],
+    &[du("l/(min.bar)", 6e9)],
+);
+/// Force per pressure: seal friction growing with chamber pressure.
+pub const NEWTON_PER_PASCAL: Unit = unit(
+    "N/Pa",
+    "ForcePressureCoefficient",
+    [0, 2, 0, 0, 0, 0, 0, 0],
+    &[du("N/bar", 1e5)],
+);
 pub const RADIAN_PER_SECOND: Unit = unit(
     "rad/s",
     "AngularVelocity",

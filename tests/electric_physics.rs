@@ -1,5 +1,5 @@
 //! ElectricActuator physics against independent calculations: closed forms
-//! written out here from SPEC.md and seed 000 H(7), H(17), not the model's code.
+//! written out here from docs/model-reference.md and seed 000 H(7), H(17), not the model's code.
 
 mod common;
 
@@ -9,7 +9,7 @@ use nalgebra::{Complex, DMatrix, DVector, Matrix3, Matrix4};
 
 type Ele = Sim<ElectricActuator>;
 
-// SPEC.md defaults, restated so the tests do not read them from the model.
+// The documented defaults (docs/model-reference.md), restated so the tests do not read them from the model.
 const N: f64 = 100.0;
 const K_TE: f64 = 2.7e4;
 const J_M: f64 = 4.0e-5;

@@ -1,5 +1,5 @@
 //! HydraulicActuator physics against independent calculations: closed
-//! forms written out here from SPEC.md and seed 000, not the model's code.
+//! forms written out here from docs/model-reference.md and seed 000, not the model's code.
 
 mod common;
 
@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 
 type Hyd = Sim<HydraulicActuator>;
 
-// SPEC.md defaults, restated so the tests do not read them from the model.
+// The documented defaults (docs/model-reference.md), restated so the tests do not read them from the model.
 const D_P: f64 = 0.016;
 const D_R: f64 = 0.010;
 const L: f64 = 0.08;
@@ -45,7 +45,7 @@ fn e1_stiffness_map_matches_h12_h14_with_minimum_near_mid_stroke() {
             (got - want).abs() <= 1e-9 * want,
             "x = {x}: {got} vs {want}"
         );
-        // SPEC's closed form beta A_a^2 (1/V_a + alpha^2/V_b), too.
+        // The documented closed form beta A_a^2 (1/V_a + alpha^2/V_b), too.
         let (aa, ab) = areas();
         let alt = BETA * aa * aa * (1.0 / (V0 + aa * x) + (ab / aa).powi(2) / (V0 + ab * (L - x)));
         assert!((got - alt).abs() <= 1e-9 * alt);
@@ -221,4 +221,49 @@ fn out_of_range_parameters_are_rejected_by_name() {
             .unwrap_or_else(|| panic!("{name} = {value} accepted"));
         assert!(err.contains(name), "{name} = {value}: {err}");
     }
+}
+
+#[test]
+fn stiffness_minimum_is_where_h12_h14_has_zero_slope() {
+    // d/dx (1/V_a + alpha^2/V_b) = -A_a/V_a^2 + alpha^2 A_b/V_b^2 = 0 gives
+    // V_b = alpha^(3/2) V_a: x* = (V0 + A_b L - alpha^1.5 V0) / (A_b + alpha^1.5 A_a).
+    let (aa, ab) = areas();
+    let a15 = (ab / aa).powf(1.5);
+    let x_min = (V0 + ab * L - a15 * V0) / (ab + a15 * aa);
+    let stiffness = |x: f64| Hyd::new(&[("position_start", x)]).get("hydraulic_stiffness");
+    let k_min = stiffness(x_min);
+    println!(
+        "minimum hydraulic stiffness {:.4e} N/m at x = {:.2} mm (closed form {:.4e}); at 40 mm {:.4e} N/m",
+        k_min,
+        x_min * 1e3,
+        stiffness_from_h12_h14(x_min),
+        stiffness(0.04)
+    );
+    assert!((k_min - stiffness_from_h12_h14(x_min)).abs() < 1e-9 * k_min);
+    for dx in [-1e-4, 1e-4, -2e-3, 2e-3] {
+        assert!(stiffness(x_min + dx) > k_min);
+    }
+    // What docs/model-reference.md states: 0.890e7 N/m at 47.3 mm.
+    assert!((k_min / 0.890e7 - 1.0).abs() < 5e-4 && (x_min * 1e3 - 47.3).abs() < 0.05);
+}
+
+#[test]
+fn regularised_root_error_is_the_documented_one() {
+    // dp / (dp^2 + dp0^2)^(1/4) against sqrt(dp): (1 + (dp0/dp)^2)^(-1/4) - 1, dp0 = 1 bar.
+    use actuator_fmus::physics::valve::signed_sqrt;
+    let stated = [(1e5, -0.16), (5e5, -0.01), (10e5, -0.0025), (50e5, -1e-4)];
+    for (dp, doc) in stated {
+        let err = signed_sqrt(dp) / dp.sqrt() - 1.0;
+        let closed = (1.0 + (1e5 / dp).powi(2)).powf(-0.25) - 1.0;
+        println!(
+            "{:>3} bar: regularised root {:+.4} % off sqrt (documented {:+} %)",
+            dp / 1e5,
+            err * 100.0,
+            doc * 100.0
+        );
+        assert!((err - closed).abs() < 1e-12);
+        assert!((err / doc - 1.0).abs() < 0.05, "{dp}: {err} vs {doc}");
+    }
+    // Within 0.01 % from 50 bar on, not below.
+    assert!((signed_sqrt(49e5) / 49e5f64.sqrt() - 1.0).abs() > 1e-4);
 }

@@ -7,7 +7,7 @@ mod model;
 
 use fmi2_export::instance::Value;
 use fmi2_export::states::Function;
-use fmi2_export::{BaseType, FmuModel, Instance};
+use fmi2_export::{BaseType, Instance};
 use model::FirstOrder;
 
 const U: u32 = 0;
@@ -76,6 +76,7 @@ fn the_state_table_refuses_a_step_before_initialisation() {
 #[cfg(feature = "xml")]
 #[test]
 fn the_guid_constant_matches_the_declaration() {
+    use fmi2_export::FmuModel;
     let implied = fmi2_export::model_description::guid::<FirstOrder>();
     assert_eq!(
         FirstOrder::GUID,

@@ -33,7 +33,7 @@ EXTERNAL_FORCE = 200.0
 def parameters(fmu=FMU) -> dict:
     md = read_model_description(str(fmu))
     return {v.name: float(v.start) for v in md.modelVariables
-            if v.causality == "parameter" and v.type == "Real" and v.start is not None}
+            if v.causality in ("parameter", "input") and v.type == "Real" and v.start is not None}
 
 
 class Model:

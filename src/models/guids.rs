@@ -4,7 +4,7 @@
 
 pub const ELECTRIC_ACTUATOR: &str = "{066be560-de5d-5ca0-9741-91597decd5e3}";
 pub const ELECTRIC_TORQUE_CONTROLLER: &str = "{e9da0de3-0e90-5c5e-b656-aa1e94c683fd}";
-pub const HYDRAULIC_ACTUATOR: &str = "{fa552dd8-8967-5350-956b-5b669e0041a2}";
+pub const HYDRAULIC_ACTUATOR: &str = "{26c8d16f-7053-5e68-b73d-ad122fb5d827}";
 pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{50844237-12ff-5c6f-955e-9a7709e27353}";
 pub const REFERENCE_SIGNAL: &str = "{edf25aa4-1440-589a-a25e-1fde335da4c2}";
 pub const SEA_IMPEDANCE_CONTROLLER: &str = "{f2e38a69-b26f-5f42-a9d2-cae0fbe79dab}";

@@ -12,9 +12,18 @@
 /// `hydraulic_parameters!(Model, path.to.parameters)`: an array of Variable<Model>, value
 /// references 100 and up, so a controller can carry the plant's model under
 /// the plant's own names and defaults.
+///
+/// `supply_pressure` and `tank_pressure` are parameters there (a
+/// controller's model of a fixed supply) and inputs of the plant, which a
+/// power unit may drive: `hydraulic_parameters!(Model, path; supply: input)`
+/// declares them as inputs, with the same names, value references, units,
+/// start values and ranges.
 #[macro_export]
 macro_rules! hydraulic_parameters {
     ($m:ty, $($p:ident).+) => {
+        $crate::hydraulic_parameters!($m, $($p).+; supply: parameter)
+    };
+    ($m:ty, $($p:ident).+; supply: $supply:ident) => {
         [
     $crate::real_var!($m, "piston_diameter", 100, $crate::units::METRE, $($p).+ . piston_diameter)
         .parameter(0.016)
@@ -47,11 +56,11 @@ macro_rules! hydraulic_parameters {
         .positive()
         .describe("Effective bulk modulus beta of the oil"),
     $crate::real_var!($m, "supply_pressure", 106, $crate::units::PASCAL, $($p).+ . supply_pressure)
-        .parameter(16e6)
+        .$supply(16e6)
         .display("bar")
         .describe("Supply pressure p_s, gauge"),
     $crate::real_var!($m, "tank_pressure", 107, $crate::units::PASCAL, $($p).+ . tank_pressure)
-        .parameter(0.0)
+        .$supply(0.0)
         .display("bar")
         .at_least($crate::physics::hydraulic::CAVITATION_PRESSURE)
         .describe("Tank (return) pressure p_t, gauge"),

@@ -12,22 +12,44 @@
 //! * load cell force:     F = A_a p_a - A_b p_b
 //! * load:                M v' = F - B v - K_l (x - x_0) + F_ext + F_stop
 //! * stiffness, H(12,14): K_th A_e = beta A_a^2 (1/V_a + alpha^2/V_b)
+//!
+//! Effects beyond the paper ([`Effects`]), each off by default so that the
+//! defaults compute exactly the equations above:
+//!
+//! * 4-edge valve with underlap x_u ([`valve`]): Q_A = Q_PA - Q_AT,
+//!   Q_B = Q_PB - Q_BT (into the chambers); x_u = 0 is the valve above;
+//! * cross-piston leakage Q_L = C_L (p_a - p_b), from A to B;
+//! * relief valves to tank, Q_Ri = K_r max(0, p_i - p_cr) (p_cr = 0: none);
+//! * entrained air eps ([`fluid`]): beta becomes beta_eff(P) of each chamber,
+//!   p_a' = beta_eff(P_a)/V_a (Q_A - A_a v - Q_L - Q_RA),
+//!   p_b' = beta_eff(P_b)/V_b (Q_B + A_b v + Q_L - Q_RB);
+//!   with eps > 0 no cavitation floor is needed (nor used), with eps = 0 it stays;
+//! * rod friction F_fr ([`friction`]) with seal friction growing with the
+//!   chamber pressures, M v' = F - F_fr - B v - K_l (x - x_0) + F_ext + F_stop;
+//! * end-stop stiffness k_s and damping ratio zeta_s as parameters;
+//! * hydraulic ports: p_s and p_t are the actuator's inputs, Q_P = Q_PA + Q_PB,
+//!   Q_T = Q_AT + Q_BT + Q_RA + Q_RB, hydraulic power p_s Q_P - p_t Q_T;
+//! * equilibrium start: p_a(0) with A_a p_a - A_b p_b + F_ext(0) = 0.
 
 use serde::{Deserialize, Serialize};
 
-/// Pressure below which the oil cavitates: -1 bar gauge.
-pub const CAVITATION_PRESSURE: f64 = -1e5;
-/// Pressure drop below which the orifice law is smoothed: sqrt(dp) has an
-/// infinite slope at 0, which no integrator can follow. Above ~10 bar the
-/// regularised flow differs from sqrt(dp) by less than 0.01 %.
-pub const FLOW_REGULARISATION_DP: f64 = 1e5;
-/// End-stop contact stiffness [N/m]: keeps the full supply force within
-/// 0.03 mm of the stop; impacts add at most a few tenths of a millimetre.
-pub const STOP_STIFFNESS: f64 = 1e8;
-/// Damping ratio of the end-stop contact (so impacts do not ring).
-pub const STOP_DAMPING_RATIO: f64 = 0.7;
+use super::fluid::Mixture;
+pub use super::fluid::ATMOSPHERIC_PRESSURE;
+use super::friction::Stribeck;
+use super::valve;
+pub use super::valve::{signed_sqrt, EdgeFlows, FLOW_REGULARISATION_DP};
 
-/// Parameters, SI units; names as in docs/model-reference.md.
+/// Pressure below which pure oil cavitates: -1 bar gauge (the floor of
+/// seed 000's model, used when there is no entrained air).
+pub const CAVITATION_PRESSURE: f64 = -1e5;
+
+/// Smallest chamber volume, as a fraction of the chamber's dead volume.
+pub const MINIMUM_VOLUME_FRACTION: f64 = 1e-3;
+
+/// Parameters of seed 000's cylinder, SI units; names as in
+/// docs/model-reference.md. A controller's model of the plant is this
+/// struct too; there `supply_pressure` and `tank_pressure` are parameters,
+/// in HydraulicActuator they are inputs (held over a step like the others).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Parameters {
     pub piston_diameter: f64,
@@ -49,7 +71,99 @@ pub struct Parameters {
     pub pressure_b_start: f64,
 }
 
-/// Inputs held over a communication step.
+/// The effects beyond seed 000. `Effects::default()` turns every one off.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Effects {
+    /// x_u, normalised like the spool: > 0 underlap, < 0 overlap.
+    pub valve_underlap: f64,
+    /// C_L [m3/(s.Pa)].
+    pub piston_leakage: f64,
+    /// p_cr [Pa]; 0 = no relief valves.
+    pub relief_pressure: f64,
+    /// K_r [m3/(s.Pa)].
+    pub relief_flow_gain: f64,
+    /// eps, free air per volume of mixture at atmospheric pressure.
+    pub air_fraction: f64,
+    /// F_C [N].
+    pub coulomb_friction: f64,
+    /// F_brk >= F_C [N].
+    pub breakaway_friction: f64,
+    /// v_brk [m/s].
+    pub breakaway_velocity: f64,
+    /// f_p [N/Pa]: seal friction per unit of chamber pressure.
+    pub friction_pressure_coefficient: f64,
+    /// k_s [N/m].
+    pub end_stop_stiffness: f64,
+    /// zeta_s: c_s = 2 zeta_s sqrt(k_s M).
+    pub end_stop_damping_ratio: f64,
+    /// Start with the load at rest under F_ext(0) instead of F(0) = 0.
+    pub start_in_equilibrium: bool,
+}
+
+impl Default for Effects {
+    fn default() -> Self {
+        Effects {
+            valve_underlap: 0.0,
+            piston_leakage: 0.0,
+            relief_pressure: 0.0,
+            relief_flow_gain: 1e-11,
+            air_fraction: 0.0,
+            coulomb_friction: 0.0,
+            breakaway_friction: 0.0,
+            breakaway_velocity: 1e-3,
+            friction_pressure_coefficient: 0.0,
+            end_stop_stiffness: 1e8,
+            end_stop_damping_ratio: 0.7,
+            start_in_equilibrium: false,
+        }
+    }
+}
+
+impl Effects {
+    /// True when any friction coefficient is set: the equations are then
+    /// stiff near v = 0 (F_C / v_Coul acts as a large damper).
+    pub fn has_friction(&self) -> bool {
+        self.coulomb_friction > 0.0
+            || self.breakaway_friction > 0.0
+            || self.friction_pressure_coefficient > 0.0
+    }
+
+    /// The oil of a chamber: beta and eps.
+    pub fn mixture(&self, bulk_modulus: f64) -> Mixture {
+        Mixture {
+            bulk_modulus,
+            air_fraction: self.air_fraction,
+        }
+    }
+
+    /// The friction law at chamber pressures p_a, p_b: F_C' and F_brk' grow
+    /// by f_p (max(p_a, 0) + max(p_b, 0)).
+    pub fn friction_at(&self, p_a: f64, p_b: f64) -> Stribeck {
+        let seal = self.friction_pressure_coefficient * (p_a.max(0.0) + p_b.max(0.0));
+        Stribeck {
+            coulomb: self.coulomb_friction + seal,
+            breakaway: self.breakaway_friction + seal,
+            breakaway_velocity: self.breakaway_velocity,
+        }
+    }
+
+    /// Rules between the effect parameters (each one's own range is declared
+    /// with its FMU variable).
+    pub fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
+        if self.breakaway_friction < self.coulomb_friction {
+            return Err((
+                "breakaway_friction",
+                self.breakaway_friction,
+                "must be at least coulomb_friction",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Inputs held over a communication step (HydraulicActuator's supply and
+/// tank pressures, also held, are `Parameters::supply_pressure` and
+/// `tank_pressure`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Inputs {
     /// Valve command u, clamped to [-1, 1].
@@ -65,6 +179,30 @@ pub const PRESSURE_A: usize = 2;
 pub const PRESSURE_B: usize = 3;
 pub const POSITION: usize = 4;
 pub const VELOCITY: usize = 5;
+
+/// Every flow at one state [m3/s].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Flows {
+    /// The four metering edges.
+    pub valve: EdgeFlows,
+    /// Q_L, across the piston from A to B.
+    pub leakage: f64,
+    /// Q_RA, Q_RB: relief valves, chamber to tank.
+    pub relief_a: f64,
+    pub relief_b: f64,
+}
+
+impl Flows {
+    /// Q_P = Q_PA + Q_PB, drawn from the supply port.
+    pub fn supply(&self) -> f64 {
+        self.valve.pa + self.valve.pb
+    }
+
+    /// Q_T = Q_AT + Q_BT + Q_RA + Q_RB, returned to the tank port.
+    pub fn tank(&self) -> f64 {
+        self.valve.at + self.valve.bt + self.relief_a + self.relief_b
+    }
+}
 
 impl Parameters {
     /// Piston area A_a = A_p.
@@ -87,19 +225,37 @@ impl Parameters {
         self.nominal_flow / self.nominal_pressure_drop.sqrt()
     }
 
-    /// Chamber volumes (V_a, V_b) at piston position x.
+    /// Chamber volumes (V_a, V_b) at piston position x. Neither falls below
+    /// MINIMUM_VOLUME_FRACTION of its dead volume, which only a soft end
+    /// stop driven far beyond the stroke could reach (with the default stop
+    /// the piston stays within 0.5 mm of the stroke, the dead volumes take
+    /// 5 and 8 mm of travel).
     pub fn volumes(&self, x: f64) -> (f64, f64) {
         (
-            self.dead_volume_a + self.area_a() * x,
-            self.dead_volume_b + self.area_b() * (self.stroke - x),
+            (self.dead_volume_a + self.area_a() * x)
+                .max(MINIMUM_VOLUME_FRACTION * self.dead_volume_a),
+            (self.dead_volume_b + self.area_b() * (self.stroke - x))
+                .max(MINIMUM_VOLUME_FRACTION * self.dead_volume_b),
         )
     }
 
-    /// Hydraulic stiffness K_th A_e [N/m] at position x, H(12) times H(14).
+    /// Hydraulic stiffness K_th A_e [N/m] of pure oil at position x, H(12) times H(14).
     pub fn hydraulic_stiffness(&self, x: f64) -> f64 {
         let (va, vb) = self.volumes(x);
         let alpha = self.alpha();
         self.bulk_modulus * self.area_a().powi(2) * (1.0 / va + alpha * alpha / vb)
+    }
+
+    /// Hydraulic stiffness A_a^2 beta_eff(P_a)/V_a + A_b^2 beta_eff(P_b)/V_b
+    /// at state s: H(12,14) with the effective bulk modulus of each chamber.
+    pub fn stiffness(&self, e: &Effects, s: &State) -> f64 {
+        if e.air_fraction == 0.0 {
+            return self.hydraulic_stiffness(s[POSITION]);
+        }
+        let oil = e.mixture(self.bulk_modulus);
+        let (va, vb) = self.volumes(s[POSITION]);
+        self.area_a().powi(2) * oil.bulk_modulus_at(s[PRESSURE_A]) / va
+            + self.area_b().powi(2) * oil.bulk_modulus_at(s[PRESSURE_B]) / vb
     }
 
     /// Chamber A start pressure that makes F(0) = 0: alpha * p_b0.
@@ -107,15 +263,36 @@ impl Parameters {
         self.alpha() * self.pressure_b_start
     }
 
-    pub fn initial_state(&self) -> State {
-        [
+    /// Initial state: at rest, spool centred, x = position_start, p_b =
+    /// pressure_b_start, and p_a = alpha p_b (F(0) = 0) or, with
+    /// `start_in_equilibrium`, (A_b p_b - F_ext(0)) / A_a (load at rest).
+    /// Err when that p_a is below the cavitation floor.
+    pub fn initial_state(
+        &self,
+        e: &Effects,
+        u: &Inputs,
+    ) -> Result<State, (&'static str, f64, &'static str)> {
+        let p_a = if e.start_in_equilibrium {
+            (self.area_b() * self.pressure_b_start - u.external_force) / self.area_a()
+        } else {
+            self.pressure_a_start()
+        };
+        if p_a < CAVITATION_PRESSURE {
+            return Err((
+                "pressure_b_start",
+                self.pressure_b_start,
+                "is too low for start_in_equilibrium under this external_force: \
+                 p_a(0) = (A_b pressure_b_start - external_force) / A_a would be below -1 bar",
+            ));
+        }
+        Ok([
             0.0,
             0.0,
-            self.pressure_a_start(),
+            p_a,
             self.pressure_b_start,
             self.position_start,
             0.0,
-        ]
+        ])
     }
 
     /// Load-cell force F = A_a p_a - A_b p_b.
@@ -123,68 +300,159 @@ impl Parameters {
         self.area_a() * s[PRESSURE_A] - self.area_b() * s[PRESSURE_B]
     }
 
-    /// Valve flows (Q_a into chamber A, Q_b out of chamber B) for spool x_s.
+    /// Seed 000's critically centred valve, as the controllers model it:
+    /// (Q_a into A, Q_b out of B) for spool x_s.
     pub fn valve_flows(&self, x_s: f64, p_a: f64, p_b: f64) -> (f64, f64) {
-        let k = self.flow_coefficient() * x_s;
-        let (ps, pt) = (self.supply_pressure, self.tank_pressure);
-        if x_s >= 0.0 {
-            (k * signed_sqrt(ps - p_a), k * signed_sqrt(p_b - pt))
-        } else {
-            (k * signed_sqrt(p_a - pt), k * signed_sqrt(ps - p_b))
+        let q = self.edge_flows(&Effects::default(), x_s, p_a, p_b);
+        (q.into_a(), -q.into_b())
+    }
+
+    /// The four valve edge flows for spool x_s (clamped to its travel).
+    #[inline]
+    pub fn edge_flows(&self, e: &Effects, x_s: f64, p_a: f64, p_b: f64) -> EdgeFlows {
+        valve::edge_flows(
+            self.flow_coefficient(),
+            e.valve_underlap,
+            x_s.clamp(-1.0, 1.0),
+            self.supply_pressure,
+            self.tank_pressure,
+            p_a,
+            p_b,
+        )
+    }
+
+    /// Every flow at state s.
+    #[inline]
+    pub fn flows(&self, e: &Effects, s: &State) -> Flows {
+        let (p_a, p_b) = (s[PRESSURE_A], s[PRESSURE_B]);
+        let relief = |p: f64| {
+            if e.relief_pressure > 0.0 {
+                e.relief_flow_gain * (p - e.relief_pressure).max(0.0)
+            } else {
+                0.0
+            }
+        };
+        Flows {
+            valve: self.edge_flows(e, s[SPOOL], p_a, p_b),
+            leakage: e.piston_leakage * (p_a - p_b),
+            relief_a: relief(p_a),
+            relief_b: relief(p_b),
         }
     }
 
+    /// Hydraulic power p_s Q_P - p_t Q_T [W] taken from the supply.
+    pub fn hydraulic_power(&self, e: &Effects, s: &State) -> f64 {
+        let q = self.flows(e, s);
+        self.supply_pressure * q.supply() - self.tank_pressure * q.tank()
+    }
+
+    /// Friction force F_fr on the rod [N] (0 without friction).
+    pub fn friction_force(&self, e: &Effects, s: &State) -> f64 {
+        if !e.has_friction() {
+            return 0.0;
+        }
+        e.friction_at(s[PRESSURE_A], s[PRESSURE_B])
+            .force(s[VELOCITY])
+    }
+
+    /// End-stop damping c_s = 2 zeta_s sqrt(k_s M).
+    fn stop_damping(&self, e: &Effects) -> f64 {
+        2.0 * e.end_stop_damping_ratio * (e.end_stop_stiffness * self.load_mass).sqrt()
+    }
+
     /// Contact force of the end stops at x = 0 and x = L (pushes back only).
-    pub fn stop_force(&self, x: f64, v: f64) -> f64 {
-        let c = 2.0 * STOP_DAMPING_RATIO * (STOP_STIFFNESS * self.load_mass).sqrt();
+    pub fn stop_force(&self, e: &Effects, x: f64, v: f64) -> f64 {
+        let k = e.end_stop_stiffness;
         if x < 0.0 {
-            (-STOP_STIFFNESS * x - c * v).max(0.0)
+            (-k * x - self.stop_damping(e) * v).max(0.0)
         } else if x > self.stroke {
-            (-STOP_STIFFNESS * (x - self.stroke) - c * v).min(0.0)
+            (-k * (x - self.stroke) - self.stop_damping(e) * v).min(0.0)
         } else {
             0.0
         }
     }
 
     /// Right-hand side of the state equations.
-    pub fn derivatives(&self, u: &Inputs, s: &State) -> State {
+    pub fn derivatives(&self, e: &Effects, u: &Inputs, s: &State) -> State {
         let [x_s, v_s, p_a, p_b, x, v] = *s;
         let (wv, dv) = (self.valve_natural_frequency, self.valve_damping);
         let command = u.valve_command.clamp(-1.0, 1.0);
 
-        // Spool with hard limits: it stops at |x_s| = 1.
-        let mut dx_s = v_s;
-        let mut dv_s = wv * wv * (command - x_s) - 2.0 * dv * wv * v_s;
-        if (x_s >= 1.0 && v_s >= 0.0 && dv_s > 0.0) || (x_s <= -1.0 && v_s <= 0.0 && dv_s < 0.0) {
-            dx_s = 0.0;
-            dv_s = 0.0;
-        }
+        // Spool. With |u| <= 1 the spring pulls it back from its limits by
+        // itself; an overshoot beyond |x_s| = 1 is cut by `project`.
+        let dv_s = wv * wv * (command - x_s) - 2.0 * dv * wv * v_s;
 
-        // Chambers, H(3).
-        let (q_a, q_b) = self.valve_flows(x_s.clamp(-1.0, 1.0), p_a, p_b);
+        // Chambers, H(3), with leakage, relief valves and entrained air.
+        let q = self.flows(e, s);
         let (va, vb) = self.volumes(x);
-        let beta = self.bulk_modulus;
-        let mut dp_a = beta / va * (q_a - self.area_a() * v);
-        let mut dp_b = beta / vb * (-q_b + self.area_b() * v);
-        // Cavitation: the pressure cannot fall below the vapour floor.
-        if p_a <= CAVITATION_PRESSURE && dp_a < 0.0 {
-            dp_a = 0.0;
-        }
-        if p_b <= CAVITATION_PRESSURE && dp_b < 0.0 {
-            dp_b = 0.0;
+        let oil = e.mixture(self.bulk_modulus);
+        let mut dp_a = oil.bulk_modulus_at(p_a) / va
+            * (q.valve.into_a() - self.area_a() * v - q.leakage - q.relief_a);
+        let mut dp_b = oil.bulk_modulus_at(p_b) / vb
+            * (q.valve.into_b() + self.area_b() * v + q.leakage - q.relief_b);
+        // Pure oil cavitates: the pressure cannot fall below the vapour floor.
+        if e.air_fraction == 0.0 {
+            if p_a <= CAVITATION_PRESSURE && dp_a < 0.0 {
+                dp_a = 0.0;
+            }
+            if p_b <= CAVITATION_PRESSURE && dp_b < 0.0 {
+                dp_b = 0.0;
+            }
         }
 
         // Load.
         let f = self.area_a() * p_a - self.area_b() * p_b;
+        let friction = self.friction_force(e, s);
         let spring = self.load_stiffness * (x - self.position_start);
-        let dv = (f - self.load_damping * v - spring + u.external_force + self.stop_force(x, v))
+        let dv = (f - friction - self.load_damping * v - spring
+            + u.external_force
+            + self.stop_force(e, x, v))
             / self.load_mass;
 
-        [dx_s, dv_s, dp_a, dp_b, v, dv]
+        [v_s, dv_s, dp_a, dp_b, v, dv]
     }
 
-    /// Keep the state physical after each integrator step.
-    pub fn project(&self, s: &mut State) {
+    /// The stiff diagonal entries of the Jacobian, the Jacobian
+    /// approximation of the Rosenbrock-W integrator: d(v')/dv (friction,
+    /// viscous and end-stop damping) and d(p_i')/dp_i (valve edges, leakage,
+    /// relief), each only where negative, and 0 for the other states.
+    pub fn stiff_diagonal(&self, e: &Effects, s: &State) -> State {
+        let [x_s, _, p_a, p_b, x, v] = *s;
+        let mut damping = self.load_damping;
+        if e.has_friction() {
+            damping += e.friction_at(p_a, p_b).slope(v);
+        }
+        if x < 0.0 || x > self.stroke {
+            damping += self.stop_damping(e);
+        }
+        let (g_a, g_b) = valve::port_conductances(
+            self.flow_coefficient(),
+            e.valve_underlap,
+            x_s.clamp(-1.0, 1.0),
+            self.supply_pressure,
+            self.tank_pressure,
+            p_a,
+            p_b,
+        );
+        let relief = |p: f64| {
+            if e.relief_pressure > 0.0 && p > e.relief_pressure {
+                e.relief_flow_gain
+            } else {
+                0.0
+            }
+        };
+        let oil = e.mixture(self.bulk_modulus);
+        let (va, vb) = self.volumes(x);
+        let mut j = [0.0; 6];
+        j[PRESSURE_A] = -oil.bulk_modulus_at(p_a) / va * (g_a + e.piston_leakage + relief(p_a));
+        j[PRESSURE_B] = -oil.bulk_modulus_at(p_b) / vb * (g_b + e.piston_leakage + relief(p_b));
+        j[VELOCITY] = -damping / self.load_mass;
+        j.map(|d| d.min(0.0))
+    }
+
+    /// Keep the state physical after each integrator step: spool travel,
+    /// and the cavitation floor of pure oil.
+    pub fn project(&self, e: &Effects, s: &mut State) {
         if s[SPOOL] > 1.0 {
             s[SPOOL] = 1.0;
             s[SPOOL_VELOCITY] = s[SPOOL_VELOCITY].min(0.0);
@@ -192,16 +460,29 @@ impl Parameters {
             s[SPOOL] = -1.0;
             s[SPOOL_VELOCITY] = s[SPOOL_VELOCITY].max(0.0);
         }
-        s[PRESSURE_A] = s[PRESSURE_A].max(CAVITATION_PRESSURE);
-        s[PRESSURE_B] = s[PRESSURE_B].max(CAVITATION_PRESSURE);
+        if e.air_fraction == 0.0 {
+            s[PRESSURE_A] = s[PRESSURE_A].max(CAVITATION_PRESSURE);
+            s[PRESSURE_B] = s[PRESSURE_B].max(CAVITATION_PRESSURE);
+        }
     }
 
-    /// The rules between parameters, checked before initialisation. The
-    /// range of each parameter on its own (diameters, volumes, ... > 0,
-    /// dampings >= 0, tank pressure and start pressure >= -1 bar, start
-    /// position >= 0) is declared with its FMU variable, where the runtime
-    /// enforces it on every set (`models::plant_parameters`).
-    pub fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
+    /// Oil held by the chambers, (V_a / v(P_a), V_b / v(P_b)) [m3 at
+    /// atmospheric pressure]: the quantity the pressure equations conserve.
+    pub fn oil_content(&self, e: &Effects, s: &State) -> (f64, f64) {
+        let oil = e.mixture(self.bulk_modulus);
+        let (va, vb) = self.volumes(s[POSITION]);
+        (
+            va / oil.specific_volume(s[PRESSURE_A]),
+            vb / oil.specific_volume(s[PRESSURE_B]),
+        )
+    }
+
+    /// The rules between the cylinder's parameters, checked before
+    /// initialisation. The range of each parameter on its own (diameters,
+    /// volumes, ... > 0, dampings >= 0, tank pressure and start pressure at
+    /// least -1 bar, start position >= 0) is declared with its FMU variable,
+    /// where the runtime enforces it on every set (`models::plant_parameters`).
+    pub fn validate_cylinder(&self) -> Result<(), (&'static str, f64, &'static str)> {
         if self.rod_diameter >= self.piston_diameter {
             return Err((
                 "rod_diameter",
@@ -209,18 +490,26 @@ impl Parameters {
                 "must be smaller than piston_diameter",
             ));
         }
-        if self.supply_pressure <= self.tank_pressure {
-            return Err((
-                "supply_pressure",
-                self.supply_pressure,
-                "must exceed tank_pressure",
-            ));
-        }
         if self.position_start > self.stroke {
             return Err((
                 "position_start",
                 self.position_start,
                 "must not exceed stroke (it lies within [0, stroke])",
+            ));
+        }
+        Ok(())
+    }
+
+    /// `validate_cylinder` and the rules of a fixed supply (a controller's
+    /// plant model, where supply and tank pressures are parameters): supply
+    /// above tank, and pressure_b_start at most supply_pressure.
+    pub fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
+        self.validate_cylinder()?;
+        if self.supply_pressure <= self.tank_pressure {
+            return Err((
+                "supply_pressure",
+                self.supply_pressure,
+                "must exceed tank_pressure",
             ));
         }
         // alpha < 1 whenever the rod is thinner than the piston: p_max = p_s.
@@ -234,12 +523,4 @@ impl Parameters {
         }
         Ok(())
     }
-}
-
-/// sign(dp) sqrt(|dp|), smoothed below FLOW_REGULARISATION_DP:
-/// dp / (dp^2 + dp0^2)^(1/4) is smooth, odd, has slope 1/sqrt(dp0) at 0 and
-/// tends to sign(dp) sqrt(|dp|) for |dp| >> dp0.
-pub fn signed_sqrt(dp: f64) -> f64 {
-    let dp0 = FLOW_REGULARISATION_DP;
-    dp / (dp * dp + dp0 * dp0).sqrt().sqrt()
 }

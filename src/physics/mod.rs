@@ -1,5 +1,8 @@
 //! Plant physics, free of any FMI types.
 
 pub mod electric;
+pub mod fluid;
+pub mod friction;
 pub mod hydraulic;
 pub mod sea;
+pub mod valve;

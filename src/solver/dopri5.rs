@@ -3,7 +3,13 @@
 //! Why hand-written: the FMUs need an allocation-free integrator over
 //! fixed-size state arrays that carries its step-size estimate from one
 //! communication step to the next (and inside FMU states, so rollbacks are
-//! exact). Crates we looked at allocate result vectors per call.
+//! exact). Crates we looked at allocate result vectors per call and start
+//! each call by choosing a first step. Measured on HydraulicActuator's
+//! equations (benches/fmus.rs, 0.5 s in 0.1 ms communication steps, per
+//! step, docs/performance.md): the ode_solvers crate's Dopri5, called per
+//! communication step as its API is meant, takes 0.54 µs against 0.39 µs
+//! here with the defaults, and 0.85 against 0.63 µs with every effect on
+//! near standstill.
 //!
 //! Local error per accepted step is kept below `atol_i + rtol |y_i|` in an
 //! RMS norm; the global error is then of order `rtol` over the horizon of a

@@ -1,5 +1,8 @@
-//! ODE integration for the plant models.
+//! ODE integration for the plant models: explicit Dormand–Prince 5(4)
+//! ([`integrate`]) and, for equations with a stiff diagonal term, the
+//! linearly implicit Rosenbrock-W method ROS34PW2 ([`rosenbrock`]).
 
 mod dopri5;
+pub mod rosenbrock;
 
 pub use dopri5::{integrate, SolverError, StepControl, Tolerances};

@@ -146,9 +146,10 @@ def test_out_of_range_parameter_is_rejected_when_set(master, name, value):
 
 @pytest.mark.parametrize(
     "name,value",
-    [("rod_diameter", 0.02), ("position_start", 0.1), ("supply_pressure", -1e3)],
+    [("rod_diameter", 0.02), ("position_start", 0.1), ("coulomb_friction", 10.0)],
 )
 def test_parameter_breaking_a_rule_between_parameters_is_rejected_at_initialisation(master, name, value):
+    # (coulomb_friction 10 N against the default breakaway_friction 0.)
     m = master(NAME)
     s = m.instantiate()
     s.setupExperiment(startTime=0.0)
@@ -160,5 +161,27 @@ def test_parameter_breaking_a_rule_between_parameters_is_rejected_at_initialisat
     s.setReal([m.vr[name]], [float(default)])
     s.exitInitializationMode()
     s.doStep(0.0, 1e-3)
+    s.terminate()
+    s.freeInstance()
+
+
+def test_supply_below_tank_pressure_is_an_input_the_valve_passes_backwards(master):
+    # supply_pressure and tank_pressure are inputs: a power unit may drop the
+    # supply below the tank; the signed orifices then pass oil back into the
+    # supply port (negative supply_flow) and every output stays finite.
+    m = master(NAME)
+    s = m.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.setReal([m.vr["valve_underlap"]], [0.02])
+    s.exitInitializationMode()
+    outputs = [v.valueReference for v in m.md.modelVariables if v.causality == "output"]
+    s.setReal([m.vr["supply_pressure"], m.vr["tank_pressure"]], [1e5, 20e5])
+    t, h = 0.0, 1e-3
+    for _ in range(300):
+        s.doStep(t, h)
+        t += h
+        assert all(math.isfinite(y) for y in s.getReal(outputs))
+    assert s.getReal([m.vr["supply_flow"]])[0] < 0
     s.terminate()
     s.freeInstance()

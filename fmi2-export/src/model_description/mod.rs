@@ -13,7 +13,7 @@ use crate::variables::format_real;
 use crate::{Causality, FmuModel, Kind, Variability, Variable};
 use schema::*;
 
-pub use structure::initial_dependencies;
+pub use structure::{feedthrough_indices, initial_dependencies};
 
 fn causality(c: Causality) -> &'static str {
     match c {

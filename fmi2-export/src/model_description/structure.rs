@@ -1,5 +1,7 @@
-//! `<ModelStructure>`. Outputs never depend directly on inputs: every model
-//! computes its outputs in doStep or at initialisation, never in fmi2GetXXX.
+//! `<ModelStructure>`. An output depends directly on the inputs its
+//! declaration names with [`crate::Variable::feedthrough`] (a flow a getter
+//! computes from an input pressure) and on no other: every other output is
+//! computed from the state in doStep or at initialisation.
 //! Initial unknowns' dependencies are found by perturbing each known
 //! (parameter or input) and re-running the model's initialisation, so they
 //! cannot drift from the equations. Values chosen by a search
@@ -138,6 +140,27 @@ pub fn initial_dependencies<M: FmuModel>() -> Vec<(usize, Vec<usize>)> {
     unknowns.into_iter().zip(deps).collect()
 }
 
+/// Indices of the inputs output `i` declares as direct feedthrough, sorted.
+/// A name that is not an input of the model is a declaration error.
+pub fn feedthrough_indices<M>(vars: &[Variable<M>], i: usize) -> Vec<usize> {
+    let mut ks: Vec<usize> = vars[i]
+        .feedthrough
+        .iter()
+        .map(|name| {
+            vars.iter()
+                .position(|v| v.name == *name && v.causality == Causality::Input)
+                .unwrap_or_else(|| {
+                    panic!(
+                        "output {} declares feedthrough from {name}, which is not an input",
+                        vars[i].name
+                    )
+                })
+        })
+        .collect();
+    ks.sort_unstable();
+    ks
+}
+
 pub fn model_structure<M: FmuModel>() -> ModelStructure {
     let vars = M::variables();
     let join = |ks: &[usize]| {
@@ -152,7 +175,7 @@ pub fn model_structure<M: FmuModel>() -> ModelStructure {
                 .filter(|&i| vars[i].causality == Causality::Output)
                 .map(|i| Unknown {
                     index: i + 1,
-                    dependencies: String::new(),
+                    dependencies: join(&feedthrough_indices(vars, i)),
                 })
                 .collect(),
         },

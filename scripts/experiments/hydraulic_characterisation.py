@@ -1,0 +1,238 @@
+"""HydraulicActuator as a hydraulics engineer characterises a servo cylinder:
+the curves a valve datasheet or a Simscape block page shows, each computed by
+co-simulating dist/HydraulicActuator.fmu with fmpy (docs/model-reference.md,
+HydraulicActuator).
+
+1. flow gain: steady flow versus valve command at several opposing loads
+   (the load pressure the cylinder then works against);
+2. pressure gain: load pressure p_a - p_b versus command with the ports
+   blocked (the piston held), critically centred and underlapped;
+3. internal leakage: supply flow versus command with blocked ports;
+4. Stribeck curve: friction force versus velocity along a slow command ramp;
+5. relief characteristic: chamber pressure versus relief flow, dead-headed;
+6. hydraulic stiffness over the stroke, pure oil and with entrained air.
+
+Writes hydraulic_characterisation.{png,csv} (one CSV, a `curve` column per
+row) into the report folder and prints a summary whose lines start with
+"characterisation:". Usage: hydraulic_characterisation.py FMU OUT_DIR
+"""
+
+import csv
+import math
+import sys
+import tempfile
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+# Documented defaults, for the closed forms printed beside the measurements.
+D_P, D_R = 0.016, 0.010
+A_A = math.pi * D_P ** 2 / 4
+A_B = math.pi * (D_P ** 2 - D_R ** 2) / 4
+P_S = 16e6
+K_V = 4.1667e-5 / math.sqrt(3.5e6)
+BLOCKED = {"load_stiffness": 1e8, "load_damping": 1e6}  # the piston held: ports blocked
+
+
+class Fmu:
+    """The FMU extracted once; `run` instantiates, sets, steps and records."""
+
+    def __init__(self, path: str, tmp: str):
+        self.md = read_model_description(path)
+        self.dir = extract(path, unzipdir=tmp)
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+
+    def run(self, params: dict, inputs, stop: float, step: float, outputs: list[str], every: int = 1):
+        """Rows [t, *outputs] after every `every`-th step; inputs(t) -> dict set before each step."""
+        s = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                      modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="c")
+        s.instantiate()
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        for k, v in params.items():
+            s.setReal([self.vr[k]], [float(v)])
+        s.exitInitializationMode()
+        out_vrs = [self.vr[o] for o in outputs]
+        rows = []
+        n = int(round(stop / step))
+        for i in range(n):
+            t = i * step
+            u = inputs(t)
+            if u:
+                s.setReal([self.vr[k] for k in u], [float(x) for x in u.values()])
+            s.doStep(t, step)
+            if (i + 1) % every == 0 or i == n - 1:
+                rows.append([t + step] + s.getReal(out_vrs))
+        s.terminate()
+        s.freeInstance()
+        return np.array(rows)
+
+    def steady(self, params: dict, inputs: dict, stop: float, step: float, outputs: list[str]):
+        """Outputs at the end of a run with constant inputs."""
+        return self.run(params, lambda t: inputs, stop, step, outputs, every=int(round(stop / step)))[-1, 1:]
+
+
+def flow_gain(fmu: Fmu):
+    """Steady supply flow versus command, extending and retracting against opposing loads."""
+    curves = []
+    for load in [0.0, 500.0, 1000.0]:
+        pts = []
+        for u in np.concatenate([-np.geomspace(1, 0.02, 8), np.geomspace(0.02, 1, 8)]):
+            extending = u > 0
+            params = {"position_start": 0.002 if extending else 0.078}
+            f_ext = -load if extending else load
+            stop = 0.06 if abs(u) >= 0.1 else 0.3
+            q, pa, pb, v = fmu.steady(params, {"valve_command": u, "external_force": f_ext}, stop, 1e-3,
+                                      ["supply_flow", "pressure_a", "pressure_b", "velocity"])
+            p_load = (A_A * pa - A_B * pb) / A_A
+            pts.append((u, q if extending else -q, p_load, v))
+        curves.append((load, np.array(pts)))
+    return curves
+
+
+def blocked_ports(fmu: Fmu):
+    """Load pressure and supply flow versus command with the piston held."""
+    curves = []
+    for x_u in [0.0, 0.005, 0.02]:
+        pts = []
+        for u in np.linspace(-0.04, 0.04, 33):
+            pa, pb, q = fmu.steady({**BLOCKED, "valve_underlap": x_u}, {"valve_command": u}, 1.5, 2e-3,
+                                   ["pressure_a", "pressure_b", "supply_flow"])
+            pts.append((u, pa - pb, q))
+        curves.append((x_u, np.array(pts)))
+    return curves
+
+
+def stribeck(fmu: Fmu):
+    """Friction force and velocity along a slow command ramp through zero
+    (an underlapped valve keeps the motion smooth through the Stribeck region)."""
+    params = {"valve_underlap": 0.5, "coulomb_friction": 50.0, "breakaway_friction": 80.0,
+              "breakaway_velocity": 5e-3, "friction_pressure_coefficient": 1e-6}
+    # An external force balances the hydraulic force at null, (A_a - A_b) p_s / 2.
+    f_null = (A_A - A_B) * P_S / 2
+    rows = fmu.run(params, lambda t: {"valve_command": -0.03 + 0.06 * t / 2.0, "external_force": -f_null},
+                   2.0, 1e-4, ["velocity", "friction_force", "pressure_a", "pressure_b"], every=10)
+    return params, rows
+
+
+def relief(fmu: Fmu):
+    """Dead-headed chamber A: its pressure and the flow the relief passes."""
+    p_cr, k_r = 10e6, 1e-11
+    pts = []
+    for u in np.linspace(0.05, 1.0, 12):
+        pa, qt, qs = fmu.steady({"relief_pressure": p_cr, "relief_flow_gain": k_r, "position_start": 0.079},
+                                {"valve_command": u}, 0.3, 1e-3, ["pressure_a", "tank_flow", "supply_flow"])
+        pts.append((u, pa, qs))
+    return p_cr, k_r, np.array(pts)
+
+
+def stiffness(fmu: Fmu):
+    """At the default start pressures (p_b 80 bar) and at 10 bar, where air matters more."""
+    xs = np.linspace(0.0, 0.08, 33)
+    curves = []
+    for p_b in [8e6, 1e6]:
+        for eps in [0.0, 0.01]:
+            k = [fmu.steady({"position_start": x, "air_fraction": eps, "pressure_b_start": p_b}, {}, 1e-4, 1e-4,
+                            ["hydraulic_stiffness"])[0] for x in xs]
+            curves.append(((eps, p_b), np.array(k)))
+    return xs, curves
+
+
+def main(fmu_path: str, out: str) -> None:
+    out_dir = Path(out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        fmu = Fmu(fmu_path, tmp)
+        fg = flow_gain(fmu)
+        bp = blocked_ports(fmu)
+        fr_params, fr = stribeck(fmu)
+        p_cr, k_r, rl = relief(fmu)
+        xs, st = stiffness(fmu)
+
+    rows = [["curve", "parameter", "x", "y", "z"]]
+    for load, pts in fg:
+        rows += [["flow_gain", f"load_N={load:g}", u, q, pl] for u, q, pl, _ in pts]
+    for x_u, pts in bp:
+        rows += [["blocked_ports", f"valve_underlap={x_u:g}", u, pl, q] for u, pl, q in pts]
+    rows += [["stribeck", "v_brk=5e-3", v, f, ""] for _, v, f, _, _ in fr]
+    rows += [["relief", f"p_cr={p_cr:g}", pa, qs, u] for u, pa, qs in rl]
+    for (eps, p_b), k in st:
+        rows += [["stiffness", f"air_fraction={eps:g};pressure_b_start={p_b:g}", x, kk, ""] for x, kk in zip(xs, k)]
+    with open(out_dir / "hydraulic_characterisation.csv", "w", newline="") as f:
+        csv.writer(f).writerows(rows)
+
+    fig, axes = plt.subplots(2, 3, figsize=(14, 8))
+    ax = axes[0, 0]
+    for load, pts in fg:
+        ax.plot(pts[:, 0], pts[:, 1] * 6e4, "o-", ms=3,
+                label=f"{load:g} N against the motion (extending: p_L = {load / A_A / 1e5:.0f} bar)")
+    ax.set(xlabel="valve command u", ylabel="flow into the cylinder [l/min]",
+           title="Flow gain: steady flow, free piston")
+    ax.legend(fontsize=8)
+    ax = axes[0, 1]
+    for x_u, pts in bp:
+        ax.plot(pts[:, 0], pts[:, 1] / 1e5, "o-", ms=3, label=f"underlap {x_u:g}")
+    ax.set(xlabel="valve command u", ylabel="load pressure p_a - p_b [bar]", title="Pressure gain, ports blocked")
+    ax.legend(fontsize=8)
+    ax = axes[0, 2]
+    for x_u, pts in bp:
+        ax.plot(pts[:, 0], pts[:, 2] * 6e4, "o-", ms=3, label=f"underlap {x_u:g}")
+    ax.set(xlabel="valve command u", ylabel="supply flow [l/min]", title="Internal leakage, ports blocked")
+    ax.legend(fontsize=8)
+    ax = axes[1, 0]
+    ax.plot(fr[:, 1] * 1e3, fr[:, 2], ".", ms=2, label="FMU: friction_force vs velocity")
+    v = np.linspace(fr[:, 1].min(), fr[:, 1].max(), 400)
+    seal = fr_params["friction_pressure_coefficient"] * (np.median(fr[:, 3]) + np.median(fr[:, 4]))
+    fc, fb, vb = fr_params["coulomb_friction"] + seal, fr_params["breakaway_friction"] + seal, fr_params["breakaway_velocity"]
+    law = math.sqrt(2 * math.e) * (fb - fc) * np.exp(-(v / (math.sqrt(2) * vb)) ** 2) * v / (math.sqrt(2) * vb) \
+        + fc * np.tanh(v / (vb / 10))
+    ax.plot(v * 1e3, law, "k--", lw=0.8, label="the documented law")
+    ax.set(xlabel="velocity [mm/s]", ylabel="friction force [N]", title="Stribeck curve (F_C 50 N, F_brk 80 N)")
+    ax.legend(fontsize=8)
+    ax = axes[1, 1]
+    ax.plot(rl[:, 2] * 6e4, rl[:, 1] / 1e5, "o-", ms=3, label="FMU: dead-headed chamber")
+    q = np.linspace(0, rl[:, 2].max(), 50)
+    ax.plot(q * 6e4, (p_cr + q / k_r) / 1e5, "k--", lw=0.8, label="p_cr + Q / K_r")
+    ax.set(xlabel="relief flow [l/min]", ylabel="chamber pressure [bar]",
+           title=f"Relief characteristic (p_cr {p_cr / 1e5:.0f} bar)")
+    ax.legend(fontsize=8)
+    ax = axes[1, 2]
+    for (eps, p_b), k in st:
+        ax.plot(xs * 1e3, k / 1e6, "-" if eps == 0 else "--",
+                label=f"air {eps * 100:g} %, p_b {p_b / 1e5:.0f} bar, p_a = alpha p_b")
+    ax.set(xlabel="piston position [mm]", ylabel="hydraulic stiffness [N/mm]", title="Stiffness over the stroke")
+    ax.legend(fontsize=8)
+    for a in axes.flat:
+        a.grid(True, alpha=0.4)
+    fig.tight_layout()
+    fig.savefig(out_dir / "hydraulic_characterisation.png", dpi=110)
+
+    # Summary, each beside the closed form the documentation gives.
+    q_null = 2 * K_V * 0.02 * math.sqrt(P_S / 2)
+    leak = dict(bp)[0.02]
+    q0 = leak[np.argmin(np.abs(leak[:, 0])), 2]
+    du = leak[17, 0]
+    gain = (leak[17, 1] - leak[15, 1]) / (2 * du)
+    secant = P_S * 2 * 0.02 / (0.02 ** 2 + du ** 2)
+    stiff = dict(st)
+    i0 = int(np.argmin(stiff[(0.0, 8e6)]))
+    print(f"characterisation: internal leakage at null, underlap 0.02: {q0 * 6e4:.4f} l/min "
+          f"(2 K_v x_u sqrt(p_s/2) = {q_null * 6e4:.4f} l/min)")
+    print(f"characterisation: pressure gain at null, underlap 0.02: {gain:.4g} Pa per unit command between "
+          f"u = +-{du:g} (orifice balance {secant:.4g}; linearised at null 2 p_s / x_u = {2 * P_S / 0.02:.4g})")
+    print(f"characterisation: rated extending flow at u = 1, no load: {fg[0][1][-1, 1] * 6e4:.3f} l/min")
+    print(f"characterisation: relief at u = 1: {rl[-1, 1] / 1e5:.2f} bar passing {rl[-1, 2] * 6e4:.3f} l/min "
+          f"(p_cr + Q/K_r = {(p_cr + rl[-1, 2] / k_r) / 1e5:.2f} bar)")
+    print(f"characterisation: minimum stiffness {stiff[(0.0, 8e6)][i0]:.4g} N/m at {xs[i0] * 1e3:.1f} mm (pure oil), "
+          f"{stiff[(0.01, 8e6)].min():.4g} N/m with 1 % air; at p_b = 10 bar {stiff[(0.0, 1e6)].min():.4g} "
+          f"and {stiff[(0.01, 1e6)].min():.4g} N/m")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])
