@@ -18,6 +18,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::step_size;
+
 /// Error tolerances: RMS of `err_i / (atol_i + rtol * |y_i|)` must stay below 1.
 #[derive(Debug, Clone, Copy)]
 pub struct Tolerances<const N: usize> {
@@ -179,40 +181,27 @@ pub fn integrate<const N: usize>(
             }
             *yi += h_try * acc;
         }
-        let mut sum = 0.0;
-        for i in 0..N {
+        let err = step_size::error_norm(tol, &state, &y_new, |i| {
             let mut e = 0.0;
             for (j, kj) in k.iter().enumerate() {
                 e += E[j] * kj[i];
             }
-            let scale = tol.atol[i] + tol.rtol * state[i].abs().max(y_new[i].abs());
-            let r = h_try * e / scale;
-            sum += r * r;
-        }
-        let err = (sum / N as f64).sqrt();
+            h_try * e
+        });
         if err <= 1.0 {
             t = if last { t1 } else { t + h_try };
             project(&mut y_new);
             state = y_new;
             k[0] = f(t, &state);
             ctl.accepted += 1;
-            let grow = if err == 0.0 {
-                5.0
-            } else {
-                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
-            };
+            let grow = step_size::grow(err, -0.2, 5.0);
             // A short final step to hit t1 says nothing about the step the dynamics allow.
             if !last || h_try >= h * 0.5 {
                 h = h_try * grow;
             }
         } else {
             ctl.rejected += 1;
-            let shrink = if err.is_finite() {
-                (0.9 * err.powf(-0.2)).clamp(0.1, 0.9)
-            } else {
-                0.1
-            };
-            h = h_try * shrink;
+            h = h_try * step_size::shrink(err, -0.2);
             if h < 1e-15 * t1.abs().max(1.0) {
                 return Err(SolverError::StepSizeUnderflow { time: t, step: h });
             }

@@ -4,5 +4,6 @@
 
 mod dopri5;
 pub mod rosenbrock;
+mod step_size;
 
 pub use dopri5::{integrate, SolverError, StepControl, Tolerances};

@@ -28,7 +28,7 @@
 //! implicit methods (diffsol's BDF and SDIRK) factorise a full Jacobian and
 //! iterate, where a diagonal W needs neither (not measured here).
 
-use super::{SolverError, StepControl, Tolerances};
+use super::{step_size, SolverError, StepControl, Tolerances};
 
 const GAMMA: f64 = 4.358_665_215_084_59e-1;
 /// alpha_il (stage arguments), l < i.
@@ -131,18 +131,14 @@ pub fn integrate<const N: usize>(
             }
         }
         let mut y_new = state;
-        let mut sum = 0.0;
+        let mut e = [0.0; N];
         for i in 0..N {
-            let mut e = 0.0;
             for s in 0..4 {
                 y_new[i] += B[s] * k[s][i];
-                e += (B[s] - B_HAT[s]) * k[s][i];
+                e[i] += (B[s] - B_HAT[s]) * k[s][i];
             }
-            let scale = tol.atol[i] + tol.rtol * state[i].abs().max(y_new[i].abs());
-            let r = e / scale;
-            sum += r * r;
         }
-        let err = (sum / N as f64).sqrt();
+        let err = step_size::error_norm(tol, &state, &y_new, |i| e[i]);
         if err <= 1.0 {
             t = if last { t1 } else { t + h_try };
             project(&mut y_new);
@@ -150,11 +146,7 @@ pub fn integrate<const N: usize>(
             ctl.accepted += 1;
             let max_grow = if rejected { 1.0 } else { 5.0 };
             rejected = false;
-            let grow = if err == 0.0 {
-                max_grow
-            } else {
-                (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, max_grow)
-            };
+            let grow = step_size::grow(err, -1.0 / 3.0, max_grow);
             // A short final step to hit t1 says nothing about the step the dynamics allow.
             if !last || h_try >= h * 0.5 {
                 h = h_try * grow;
@@ -162,12 +154,7 @@ pub fn integrate<const N: usize>(
         } else {
             ctl.rejected += 1;
             rejected = true;
-            let shrink = if err.is_finite() {
-                (0.9 * err.powf(-1.0 / 3.0)).clamp(0.1, 0.9)
-            } else {
-                0.1
-            };
-            h = h_try * shrink;
+            h = h_try * step_size::shrink(err, -1.0 / 3.0);
             if h < 1e-15 * t1.abs().max(1.0) {
                 return Err(SolverError::StepSizeUnderflow { time: t, step: h });
             }
