@@ -205,11 +205,15 @@ fn e2_steps((mut ctrl, mut plant): Pair) -> f64 {
 fn amplitude(name: &str) -> f64 {
     match name {
         "HydraulicActuator" => 0.1,          // valve command
+        "HydraulicCylinder" => 0.1,          // valve command, rod held mid stroke
         "ElectricActuator" => 5.0,           // V
         "SeaPlant" => 0.5,                   // A
         "SeaImpedanceController" => 0.1,     // rad
         "HydraulicForceController" => 100.0, // N
         "ElectricTorqueController" => 1.0,   // N.m
+        "LoadMass" => 100.0,                 // N
+        // m3/s: 12 l/min against the pump's 10, the accumulator discharges and recharges
+        "HydraulicPowerUnit" => 2e-4,
         _ => 1.0,
     }
 }

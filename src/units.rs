@@ -34,6 +34,8 @@ pub const METRE_PER_SECOND: Unit = unit(
     [0, 1, -1, 0, 0, 0, 0, 0],
     &[du("mm/s", 1e3)],
 );
+pub const METRE_PER_SECOND_SQUARED: Unit =
+    unit("m/s2", "Acceleration", [0, 1, -2, 0, 0, 0, 0, 0], &[]);
 pub const NEWTON: Unit = unit("N", "Force", [1, 1, -2, 0, 0, 0, 0, 0], &[du("kN", 1e-3)]);
 pub const PASCAL: Unit = unit(
     "Pa",
@@ -67,6 +69,7 @@ pub const CUBIC_METRE_PER_SECOND: Unit = unit(
     &[du("l/min", 6e4)],
 );
 pub const KILOGRAM: Unit = unit("kg", "Mass", [1, 0, 0, 0, 0, 0, 0, 0], &[]);
+pub const JOULE: Unit = unit("J", "Energy", [1, 2, -2, 0, 0, 0, 0, 0], &[du("kJ", 1e-3)]);
 pub const WATT: Unit = unit("W", "Power", [1, 2, -3, 0, 0, 0, 0, 0], &[du("kW", 1e-3)]);
 /// Flow per pressure difference: leakage and relief-valve coefficients.
 pub const CUBIC_METRE_PER_SECOND_PASCAL: Unit = unit(

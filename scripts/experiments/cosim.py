@@ -1,7 +1,9 @@
 """A small fixed-step co-simulation master on fmpy's FMU2Slave, used by the
 experiments and the tests: FMUs by path, parameters by name, connections
 output -> input, Jacobi order (every FMU reads the others' outputs at the
-start of a step, then all step)."""
+start of a step, then all step) or Gauss-Seidel order (in the order of
+`slaves`, each FMU reads its inputs just before it steps, so it sees the
+outputs of the FMUs before it at the end of the step)."""
 
 from __future__ import annotations
 
@@ -67,6 +69,7 @@ class Loop:
     slaves: dict[str, Slave]
     connections: list[tuple[str, str, str, str]]
     drive: list = field(default_factory=list)  # callables t -> [(slave, input, value)]
+    order: str = "jacobi"  # or "gauss-seidel"
 
     def run(self, t_end: float, h: float, record: list[tuple[str, str]]) -> dict[str, np.ndarray]:
         n = int(round(t_end / h))
@@ -77,15 +80,23 @@ class Loop:
             for f in self.drive:
                 for s, var, value in f(t):
                     self.slaves[s].set(var, value)
-            values = [self.slaves[src].get(o) for src, o, _, _ in self.connections]
-            for (_, _, dst, i), value in zip(self.connections, values):
-                self.slaves[dst].set(i, value)
+            if self.order == "jacobi":
+                self._pass_outputs()
             for s, v in record:
                 out[f"{s}.{v}"][k] = self.slaves[s].get(v)
             if k < n:
-                for slave in self.slaves.values():
+                for name, slave in self.slaves.items():
+                    if self.order != "jacobi":
+                        self._pass_outputs(to=name)
                     slave.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
         return out
+
+    def _pass_outputs(self, to: str | None = None) -> None:
+        """Set connected inputs (of slave `to` only, if given) from the outputs now."""
+        wired = [c for c in self.connections if to is None or c[2] == to]
+        values = [self.slaves[src].get(o) for src, o, _, _ in wired]
+        for (_, _, dst, i), value in zip(wired, values):
+            self.slaves[dst].set(i, value)
 
     def free(self) -> None:
         for s in self.slaves.values():

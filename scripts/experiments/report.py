@@ -183,6 +183,12 @@ CHARACTERISATION = {
     "data": ["hydraulic_characterisation.csv"],
 }
 
+# Nor is the hydraulic system kit (scripts/experiments/hydraulic_system.py).
+HYDRAULIC_SYSTEM = {
+    "figure": "hydraulic_system.png",
+    "data": ["hydraulic_system.csv"],
+}
+
 LINE = re.compile(r"^(E[1-8])\b")
 
 
@@ -365,6 +371,32 @@ Stiffness over the stroke: pure oil and 1 % entrained air, at the default start 
 </section>"""
 
 
+def hydraulic_system_html(report: Path) -> str:
+    s = HYDRAULIC_SYSTEM
+    if not (report / s["figure"]).exists():
+        return ""
+    crit = report / "criteria.txt"
+    lines = [l for l in (crit.read_text() if crit.exists() else "").splitlines() if l.startswith("system:")]
+    data = "".join(f'<li><a href="{f}">{f}</a></li>' for f in s["data"] if (report / f).exists())
+    return f"""
+<section id="hydraulic-system">
+<h2>A hydraulic system kit: rod port, load mass, power unit <span class="small">(actuator-fmus run)</span></h2>
+<p>Left: <code>dist/CylinderOnLoad.ssp</code>, the E2 force step with the plant split into a
+<code>HydraulicCylinder</code> whose rod port drives a <code>LoadMass</code>, against
+<code>dist/HydraulicForceLoop.ssp</code> (HydraulicActuator, the same equations as one system), both Gauss-Seidel;
+the difference is the coupling's one-step lag and halves with the step. Middle: <code>dist/HydraulicForceLoopOnPowerUnit.ssp</code>,
+the E2 step supplied by a <code>HydraulicPowerUnit</code> (defaults: 10 l/min pump, relief at 160 bar, 0.5 l accumulator
+precharged to 100 bar) and with a 0.05 l accumulator, beside the ideal 160 bar supply; the pump delivers more than the
+valve draws, so the relief valve sets the pressure and the accumulator does not matter. Right: a 1 kN step on a 2 l/min
+pump (the valve draws up to 4.7 l/min at full opening): the accumulator makes up the difference while the piston moves,
+the supply pressure sags, and it recovers once the piston stands at the end stop.</p>
+<figure><a href="{s['figure']}"><img src="{s['figure']}" alt="hydraulic system kit"></a>
+<figcaption>Hydraulic system kit (<code>{s['figure']}</code>)</figcaption></figure>
+<p><b>Data</b></p><ul class="data">{data}</ul>
+<pre class="crit">{html.escape(chr(10).join(lines))}</pre>
+</section>"""
+
+
 def main(report_dir: str = "report") -> Path:
     report = Path(report_dir)
     crit_file = report / "criteria.txt"
@@ -374,7 +406,7 @@ def main(report_dir: str = "report") -> Path:
         f'<td><span class="badge {verdict(criteria.get(e["id"], []))}">{verdict(criteria.get(e["id"], []))}</span></td></tr>'
         for e in EXPERIMENTS)
     referenced = ({png for e in EXPERIMENTS for png, _ in e["figures"]} | {DESIGN_STUDY["figure"]}
-                  | {CHARACTERISATION["figure"]})
+                  | {CHARACTERISATION["figure"]} | {HYDRAULIC_SYSTEM["figure"]})
     extra = sorted(p.name for p in report.glob("*.png") if p.name not in referenced)
     extra_html = "" if not extra else "<h2>Other figures</h2>" + "".join(
         f'<figure><img src="{p}" alt="{p}"><figcaption>{p}</figcaption></figure>' for p in extra)
@@ -396,6 +428,7 @@ when one says so. Notes (<q>E7 note</q>) compare with the paper's text beyond th
 {''.join(section(e, report, criteria) for e in EXPERIMENTS)}
 {design_study_html(report)}
 {characterisation_html(report)}
+{hydraulic_system_html(report)}
 {extra_html}
 {IMG_CHECK}
 </body></html>

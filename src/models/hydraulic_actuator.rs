@@ -40,9 +40,6 @@ pub const TOLERANCES: Tolerances<6> = Tolerances {
 
 type H = HydraulicActuator;
 
-/// The largest air_fraction: the double just below 1 (the range is [0, 1)).
-pub const AIR_FRACTION_MAX: f64 = 1.0 - f64::EPSILON / 2.0;
-
 /// The paper the seed 000 FMUs follow.
 pub const SEED_000: &str = "T. Boaventura, M. Focchi, M. Frigerio, J. Buchli, C. Semini, G. A. Medrano-Cerda, \
      D. G. Caldwell, \"On the role of load motion compensation in high-performance force control\", \
@@ -71,112 +68,12 @@ static VARIABLES: LazyLock<Vec<Variable<H>>> = LazyLock::new(|| {
             [hydraulic::VELOCITY])
         .output()
         .describe("Piston (load) velocity v"),
-        real_out!(H, "pressure_a", 13, PASCAL, |m: &H| m.s
-            [hydraulic::PRESSURE_A])
-        .output()
-        .display("bar")
-        .describe("Pressure in chamber A (piston side), gauge"),
-        real_out!(H, "pressure_b", 14, PASCAL, |m: &H| m.s
-            [hydraulic::PRESSURE_B])
-        .output()
-        .display("bar")
-        .describe("Pressure in chamber B (rod side), gauge"),
-        real_out!(H, "spool_position", 15, ONE, |m: &H| m.s[hydraulic::SPOOL])
-            .output()
-            .describe("Normalised spool position x_s in [-1, 1]"),
-        real_out!(H, "hydraulic_stiffness", 16, NEWTON_PER_METRE, |m: &H| m
-            .p
-            .stiffness(&m.e, &m.s))
-        .output()
-        .display("N/mm")
-        .describe(
-            "Hydraulic stiffness A_a^2 beta_eff(p_a)/V_a + A_b^2 beta_eff(p_b)/V_b; \
-             with pure oil K_th A_e = beta A_a^2 (1/V_a + alpha^2/V_b), seed 000 H(12,14)",
-        ),
-        real_out!(H, "supply_flow", 17, CUBIC_METRE_PER_SECOND, |m: &H| m
-            .p
-            .flows(&m.e, &m.s)
-            .supply())
-        .output()
-        .display("l/min")
-        .feedthrough(&["supply_pressure", "tank_pressure"])
-        .describe("Flow drawn from the supply port, Q_P = Q_PA + Q_PB"),
-        real_out!(H, "tank_flow", 18, CUBIC_METRE_PER_SECOND, |m: &H| m
-            .p
-            .flows(&m.e, &m.s)
-            .tank())
-        .output()
-        .display("l/min")
-        .feedthrough(&["supply_pressure", "tank_pressure"])
-        .describe("Flow returned to the tank port, Q_T = Q_AT + Q_BT + Q_RA + Q_RB"),
-        real_out!(H, "hydraulic_power", 19, WATT, |m: &H| m
-            .p
-            .hydraulic_power(&m.e, &m.s))
-        .output()
-        .feedthrough(&["supply_pressure", "tank_pressure"])
-        .describe("Hydraulic power taken from the supply, p_s Q_P - p_t Q_T"),
-        real_out!(H, "friction_force", 20, NEWTON, |m: &H| m
-            .p
-            .friction_force(&m.e, &m.s))
-        .output()
-        .describe("Rod friction F_fr (Coulomb, Stribeck and seal friction), opposing the velocity"),
     ];
+    v.extend(crate::hydraulic_outputs!(H; stiffness: []; friction: []));
     v.extend(crate::hydraulic_parameters!(H, p; supply: input));
+    // Effects beyond seed 000, each off by default.
+    v.extend(crate::hydraulic_effect_parameters!(H));
     v.extend([
-        // Effects beyond seed 000, each off by default.
-        real_var!(H, "valve_underlap", 120, ONE, e.valve_underlap)
-            .parameter(0.0)
-            .range(-1.0, 1.0)
-            .describe(
-                "Spool underlap x_u as a fraction of the spool travel: > 0 underlapped (leaks \
-                 Q_null = 2 K_v x_u sqrt((p_s - p_t)/2) at null), < 0 overlapped (dead band |x_s| < -x_u), \
-                 0 critically centred",
-            ),
-        real_var!(H, "piston_leakage", 121, CUBIC_METRE_PER_SECOND_PASCAL, e.piston_leakage)
-            .parameter(0.0)
-            .display("l/(min.bar)")
-            .non_negative()
-            .describe("Cross-piston leakage coefficient C_L: Q_L = C_L (p_a - p_b) from A to B"),
-        real_var!(H, "relief_pressure", 122, PASCAL, e.relief_pressure)
-            .parameter(0.0)
-            .display("bar")
-            .non_negative()
-            .describe("Cracking pressure p_cr of a relief valve from each chamber to tank; 0 = no relief valves"),
-        real_var!(H, "relief_flow_gain", 123, CUBIC_METRE_PER_SECOND_PASCAL, e.relief_flow_gain)
-            .parameter(1e-11)
-            .display("l/(min.bar)")
-            .positive()
-            .describe("Relief valve flow gain K_r: Q_R = K_r max(0, p - p_cr)"),
-        real_var!(H, "air_fraction", 124, ONE, e.air_fraction)
-            .parameter(0.0)
-            .range(0.0, AIR_FRACTION_MAX)
-            .describe(
-                "Entrained free air eps, volume fraction at atmospheric pressure; 0 = pure oil \
-                 (with the -1 bar cavitation floor)",
-            ),
-        real_var!(H, "coulomb_friction", 125, NEWTON, e.coulomb_friction)
-            .parameter(0.0)
-            .non_negative()
-            .describe("Coulomb friction F_C of rod and piston seals"),
-        real_var!(H, "breakaway_friction", 126, NEWTON, e.breakaway_friction)
-            .parameter(0.0)
-            .non_negative()
-            .describe("Breakaway (static) friction F_brk >= coulomb_friction, reached at breakaway_velocity"),
-        real_var!(H, "breakaway_velocity", 127, METRE_PER_SECOND, e.breakaway_velocity)
-            .parameter(1e-3)
-            .display("mm/s")
-            .positive()
-            .describe("Breakaway velocity v_brk: peak of the Stribeck curve; v_St = sqrt(2) v_brk, v_Coul = v_brk/10"),
-        real_var!(H, "friction_pressure_coefficient", 128, NEWTON_PER_PASCAL, e.friction_pressure_coefficient)
-            .parameter(0.0)
-            .display("N/bar")
-            .non_negative()
-            .describe("Seal friction per chamber pressure f_p: F_C and F_brk grow by f_p (max(p_a,0) + max(p_b,0))"),
-        real_var!(H, "end_stop_stiffness", 129, NEWTON_PER_METRE, e.end_stop_stiffness)
-            .parameter(1e8)
-            .display("N/mm")
-            .positive()
-            .describe("Contact stiffness k_s of the end stops at x = 0 and x = stroke"),
         real_var!(H, "end_stop_damping_ratio", 130, ONE, e.end_stop_damping_ratio)
             .parameter(0.7)
             .non_negative()
@@ -200,20 +97,17 @@ static VARIABLES: LazyLock<Vec<Variable<H>>> = LazyLock::new(|| {
                 "Initial pressure in chamber A: alpha * pressure_b_start, or with start_in_equilibrium \
                  (A_b pressure_b_start - F_ext(0)) / A_a",
             ),
-        real_out!(H, "piston_area", 201, SQUARE_METRE, |m: &H| m.p.area_a())
-            .calculated()
-            .describe("Piston area A_a"),
-        real_out!(H, "annulus_area", 202, SQUARE_METRE, |m: &H| m.p.area_b())
-            .calculated()
-            .describe("Annulus area A_b"),
-        real_out!(H, "area_ratio", 203, ONE, |m: &H| m.p.alpha())
-            .calculated()
-            .describe("alpha = A_b / A_a"),
     ]);
+    v.extend(crate::cylinder_areas!(H));
     v
 });
 
 impl HydraulicActuator {
+    /// The state at the communication point.
+    pub fn state(&self) -> State {
+        self.s
+    }
+
     /// TOLERANCES scaled to the master's relative tolerance, if it gave one.
     fn tolerances(&self) -> Tolerances<6> {
         TOLERANCES.with_relative(self.rtol)

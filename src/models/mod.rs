@@ -16,7 +16,11 @@ pub mod electric_actuator;
 pub mod electric_torque_controller;
 mod guids;
 pub mod hydraulic_actuator;
+pub mod hydraulic_cylinder;
 pub mod hydraulic_force_controller;
+pub mod hydraulic_power_unit;
+mod hydraulic_variables;
+pub mod load_mass;
 pub mod plant_parameters;
 pub mod reference_signal;
 pub mod sea_impedance_controller;
@@ -26,7 +30,10 @@ pub mod sea_plant;
 pub use electric_actuator::ElectricActuator;
 pub use electric_torque_controller::ElectricTorqueController;
 pub use hydraulic_actuator::HydraulicActuator;
+pub use hydraulic_cylinder::HydraulicCylinder;
 pub use hydraulic_force_controller::HydraulicForceController;
+pub use hydraulic_power_unit::HydraulicPowerUnit;
+pub use load_mass::LoadMass;
 pub use reference_signal::ReferenceSignal;
 pub use sea_impedance_controller::SeaImpedanceController;
 pub use sea_plant::SeaPlant;
@@ -57,6 +64,9 @@ pub fn for_each_fmu(visitor: &mut impl FmuVisitor) {
     visitor.visit::<SeaPlant>();
     visitor.visit::<SeaImpedanceController>();
     visitor.visit::<ReferenceSignal>();
+    visitor.visit::<HydraulicCylinder>();
+    visitor.visit::<LoadMass>();
+    visitor.visit::<HydraulicPowerUnit>();
 }
 
 /// The model identifiers of every registered FMU, in registry order.

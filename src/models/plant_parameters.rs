@@ -20,10 +20,7 @@
 /// start values and ranges.
 #[macro_export]
 macro_rules! hydraulic_parameters {
-    ($m:ty, $($p:ident).+) => {
-        $crate::hydraulic_parameters!($m, $($p).+; supply: parameter)
-    };
-    ($m:ty, $($p:ident).+; supply: $supply:ident) => {
+    (@list $m:ty, $($p:ident).+; $supply:ident; [$($load:expr,)*]) => {
         [
     $crate::real_var!($m, "piston_diameter", 100, $crate::units::METRE, $($p).+ . piston_diameter)
         .parameter(0.016)
@@ -82,6 +79,19 @@ macro_rules! hydraulic_parameters {
         .parameter(0.5)
         .positive()
         .describe("Spool damping ratio D_v (seed 000: 0.5)"),
+    $($load,)*
+    $crate::real_var!($m, "pressure_b_start", 116, $crate::units::PASCAL, $($p).+ . pressure_b_start)
+        .parameter(8e6)
+        .display("bar")
+        .at_least($crate::physics::hydraulic::CAVITATION_PRESSURE)
+        .describe("Initial pressure in chamber B; chamber A starts at alpha * pressure_b_start so F(0) = 0"),
+        ]
+    };
+    ($m:ty, $($p:ident).+) => {
+        $crate::hydraulic_parameters!($m, $($p).+; supply: parameter)
+    };
+    ($m:ty, $($p:ident).+; supply: $supply:ident) => {
+        $crate::hydraulic_parameters!(@list $m, $($p).+; $supply; [
     $crate::real_var!($m, "load_mass", 112, $crate::units::KILOGRAM, $($p).+ . load_mass)
         .parameter(50.0)
         .positive()
@@ -99,12 +109,12 @@ macro_rules! hydraulic_parameters {
         .display("mm")
         .non_negative()
         .describe("Initial piston position, within [0, stroke]"),
-    $crate::real_var!($m, "pressure_b_start", 116, $crate::units::PASCAL, $($p).+ . pressure_b_start)
-        .parameter(8e6)
-        .display("bar")
-        .at_least($crate::physics::hydraulic::CAVITATION_PRESSURE)
-        .describe("Initial pressure in chamber B; chamber A starts at alpha * pressure_b_start so F(0) = 0"),
-        ]
+        ])
+    };
+    // HydraulicCylinder: no load (the multibody tool or LoadMass owns it,
+    // and with it the start position).
+    ($m:ty, $($p:ident).+; supply: $supply:ident; no load) => {
+        $crate::hydraulic_parameters!(@list $m, $($p).+; $supply; [])
     };
 }
 

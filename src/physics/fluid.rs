@@ -22,6 +22,9 @@
 /// Atmospheric pressure [Pa]: gauge pressures are relative to it.
 pub const ATMOSPHERIC_PRESSURE: f64 = 101_325.0;
 
+/// The largest air fraction: the double just below 1 (the range is [0, 1)).
+pub const AIR_FRACTION_MAX: f64 = 1.0 - f64::EPSILON / 2.0;
+
 /// Lowest absolute pressure [Pa] at which the mixture law is evaluated: a
 /// trial stage of the integrator may step below absolute zero (the step is
 /// then rejected by the error control); there beta_eff stays this small

@@ -355,28 +355,40 @@ impl Parameters {
             .force(s[VELOCITY])
     }
 
-    /// End-stop damping c_s = 2 zeta_s sqrt(k_s M).
-    fn stop_damping(&self, e: &Effects) -> f64 {
+    /// End-stop damping c_s = 2 zeta_s sqrt(k_s M) of the load mass M.
+    pub fn stop_damping(&self, e: &Effects) -> f64 {
         2.0 * e.end_stop_damping_ratio * (e.end_stop_stiffness * self.load_mass).sqrt()
     }
 
-    /// Contact force of the end stops at x = 0 and x = L (pushes back only).
-    pub fn stop_force(&self, e: &Effects, x: f64, v: f64) -> f64 {
+    /// Contact force of the end stops at x = 0 and x = L (pushes back
+    /// only), with stop stiffness k_s and damping `damping` = c_s.
+    pub fn stop_force(&self, e: &Effects, damping: f64, x: f64, v: f64) -> f64 {
         let k = e.end_stop_stiffness;
         if x < 0.0 {
-            (-k * x - self.stop_damping(e) * v).max(0.0)
+            (-k * x - damping * v).max(0.0)
         } else if x > self.stroke {
-            (-k * (x - self.stroke) - self.stop_damping(e) * v).min(0.0)
+            (-k * (x - self.stroke) - damping * v).min(0.0)
         } else {
             0.0
         }
     }
 
-    /// Right-hand side of the state equations.
-    pub fn derivatives(&self, e: &Effects, u: &Inputs, s: &State) -> State {
+    /// The force the cylinder puts on its rod, F - F_fr + F_stop, with end
+    /// stop damping c_s: HydraulicCylinder's output, HydraulicActuator's
+    /// drive of the load.
+    pub fn rod_force(&self, e: &Effects, stop_damping: f64, s: &State) -> f64 {
+        let (x, v) = (s[POSITION], s[VELOCITY]);
+        self.force(s) - self.friction_force(e, s) + self.stop_force(e, stop_damping, x, v)
+    }
+
+    /// Rates of the valve and chamber states (spool position and velocity,
+    /// p_a, p_b) for valve command u, with the rod at s[POSITION] moving at
+    /// s[VELOCITY]. The same equations for HydraulicActuator, whose load
+    /// moves the rod, and HydraulicCylinder, whose rod port is an input.
+    pub fn valve_and_chamber_rates(&self, e: &Effects, valve_command: f64, s: &State) -> [f64; 4] {
         let [x_s, v_s, p_a, p_b, x, v] = *s;
         let (wv, dv) = (self.valve_natural_frequency, self.valve_damping);
-        let command = u.valve_command.clamp(-1.0, 1.0);
+        let command = valve_command.clamp(-1.0, 1.0);
 
         // Spool. With |u| <= 1 the spring pulls it back from its limits by
         // itself; an overshoot beyond |x_s| = 1 is cut by `project`.
@@ -399,17 +411,31 @@ impl Parameters {
                 dp_b = 0.0;
             }
         }
+        [v_s, dv_s, dp_a, dp_b]
+    }
 
-        // Load.
-        let f = self.area_a() * p_a - self.area_b() * p_b;
-        let friction = self.friction_force(e, s);
+    /// Right-hand side of HydraulicActuator's state equations: the valve
+    /// and chambers, and the load M v' = F_rod - B v - K_l (x - x_0) + F_ext
+    /// with F_rod = [`Self::rod_force`].
+    pub fn derivatives(&self, e: &Effects, u: &Inputs, s: &State) -> State {
+        let [dx_s, dv_s, dp_a, dp_b] = self.valve_and_chamber_rates(e, u.valve_command, s);
+        let (x, v) = (s[POSITION], s[VELOCITY]);
         let spring = self.load_stiffness * (x - self.position_start);
-        let dv = (f - friction - self.load_damping * v - spring
+        // F_rod = F - F_fr + F_stop, summed in this order so that the
+        // defaults' trajectories stay bitwise those of seed 000's equations.
+        let dv = (self.force(s) - self.friction_force(e, s) - self.load_damping * v - spring
             + u.external_force
-            + self.stop_force(e, x, v))
+            + self.stop_force(e, self.stop_damping(e), x, v))
             / self.load_mass;
+        [dx_s, dv_s, dp_a, dp_b, v, dv]
+    }
 
-        [v_s, dv_s, dp_a, dp_b, v, dv]
+    /// Right-hand side for a rod port (HydraulicCylinder): the valve and
+    /// chambers, with the rod moving at the constant velocity s[VELOCITY]
+    /// over the step, so x(t) = x_k + v_k (t - t_k) exactly.
+    pub fn rod_port_derivatives(&self, e: &Effects, valve_command: f64, s: &State) -> State {
+        let [dx_s, dv_s, dp_a, dp_b] = self.valve_and_chamber_rates(e, valve_command, s);
+        [dx_s, dv_s, dp_a, dp_b, s[VELOCITY], 0.0]
     }
 
     /// The stiff diagonal entries of the Jacobian, the Jacobian

@@ -4,5 +4,7 @@ pub mod electric;
 pub mod fluid;
 pub mod friction;
 pub mod hydraulic;
+pub mod load_mass;
+pub mod power_unit;
 pub mod sea;
 pub mod valve;

@@ -61,6 +61,13 @@ RECORD = {
     "HydraulicForceLoop": ["plant.force", "plant.position", "ctrl.valve_command", "reference.signal"],
     "ElectricTorqueLoop": ["plant.torque", "plant.angular_velocity", "ctrl.voltage", "reference.signal"],
     "SeaImpedanceLoop": ["plant.joint_angle", "plant.spring_torque", "ctrl.motor_current", "reference.signal"],
+    "CylinderOnLoad": ["cylinder.piston_force", "cylinder.force", "load.position", "ctrl.valve_command"],
+    # Not plant.supply_flow: it depends directly on the supply pressure input,
+    # and libcosim and simulate_ssp sample it before their step's new input
+    # is set (it then differs by the supply's change over one step, 5e-7 of
+    # its range), our runner after; the states it comes from agree to rounding.
+    "HydraulicForceLoopOnPowerUnit": ["plant.force", "supply.supply_pressure", "plant.position",
+                                      "ctrl.valve_command"],
 }
 # Same FMUs, same order, same floating-point operations: the masters differ
 # only in how they pass doubles around, so agreement is to rounding.

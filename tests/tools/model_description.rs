@@ -5,8 +5,9 @@ use std::str::FromStr;
 
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind};
 use actuator_fmus::models::{
-    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
-    ReferenceSignal, SeaImpedanceController, SeaPlant,
+    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicCylinder,
+    HydraulicForceController, HydraulicPowerUnit, LoadMass, ReferenceSignal,
+    SeaImpedanceController, SeaPlant,
 };
 use actuator_fmus_tools::packaging::all_fmus;
 use fmi::fmi2::schema::Fmi2ModelDescription;
@@ -101,9 +102,12 @@ fn every_model_description_is_consistent() {
     check_model::<SeaPlant>();
     check_model::<SeaImpedanceController>();
     check_model::<ReferenceSignal>();
+    check_model::<HydraulicCylinder>();
+    check_model::<LoadMass>();
+    check_model::<HydraulicPowerUnit>();
     assert_eq!(
         all_fmus().len(),
-        7,
+        10,
         "a new FMU needs a check_model line here"
     );
 }

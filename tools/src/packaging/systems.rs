@@ -7,8 +7,9 @@
 
 use super::ssp::{ParameterValue::*, SystemSpec};
 use actuator_fmus::models::{
-    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicForceController,
-    ReferenceSignal, SeaImpedanceController, SeaPlant,
+    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicCylinder,
+    HydraulicForceController, HydraulicPowerUnit, LoadMass, ReferenceSignal,
+    SeaImpedanceController, SeaPlant,
 };
 
 /// Every system `actuator-fmus package` writes.
@@ -17,6 +18,8 @@ pub fn all_systems() -> Vec<SystemSpec> {
         hydraulic_force_loop(),
         electric_torque_loop(),
         sea_impedance_loop(),
+        cylinder_on_load(),
+        hydraulic_force_loop_on_power_unit(),
     ]
 }
 
@@ -102,4 +105,66 @@ pub fn electric_torque_loop() -> SystemSpec {
     .connect("ctrl.voltage", "plant.voltage")
     .connect("plant.torque", "ctrl.torque_measured")
     .connect("plant.angular_velocity", "ctrl.velocity_measured")
+}
+
+/// The E2 loop of [`hydraulic_force_loop`] with the plant split in two: a
+/// HydraulicCylinder whose rod port drives a LoadMass (what a multibody
+/// tool owning the leg's mass would do). Listed cylinder before mass, the
+/// Gauss–Seidel order in which the mass integrates with the force at the
+/// end of the step. The controller measures the piston force, as it
+/// measures HydraulicActuator's load-cell force.
+pub fn cylinder_on_load() -> SystemSpec {
+    SystemSpec::new(
+        "CylinderOnLoad",
+        "The E2 force loop (seed 000 Fig. 5) on a HydraulicCylinder driving a LoadMass through its rod port",
+    )
+    .experiment(0.3, 1e-4)
+    .component::<ReferenceSignal>("reference", &step_at_zero(100.0))
+    .component::<HydraulicForceController>("ctrl", &[("compensation_gain", Real(1.0))])
+    .component::<HydraulicCylinder>("cylinder", &[])
+    .component::<LoadMass>("load", &[])
+    .connect("reference.signal", "ctrl.force_reference")
+    .connect("ctrl.valve_command", "cylinder.valve_command")
+    .connect("cylinder.piston_force", "ctrl.force_measured")
+    .connect("load.position", "ctrl.position_measured")
+    .connect("load.velocity", "ctrl.velocity_measured")
+    .connect("cylinder.pressure_a", "ctrl.pressure_a_measured")
+    .connect("cylinder.pressure_b", "ctrl.pressure_b_measured")
+    .connect("load.position", "cylinder.rod_position")
+    .connect("load.velocity", "cylinder.rod_velocity")
+    .connect("cylinder.force", "load.force")
+}
+
+/// The E2 loop of [`hydraulic_force_loop`] on a HydraulicPowerUnit (pump,
+/// relief valve, 0.5 l accumulator, all defaults) instead of an ideal
+/// 16 MPa supply: the actuator's supply flow is the unit's demand, the
+/// unit's supply pressure the actuator's. The controller's model is told
+/// the unit's no-demand pressure, p_relief + Q_pump / K_r = 161.67 bar:
+/// with 160 bar in its model the overshoot grows from 1.9 % to 2.6 %, out
+/// of the 2 % band, and the 2 % settling time from 8.5 to 62.8 ms.
+pub fn hydraulic_force_loop_on_power_unit() -> SystemSpec {
+    SystemSpec::new(
+        "HydraulicForceLoopOnPowerUnit",
+        "The E2 force loop (seed 000 Fig. 5) supplied by a pump, relief valve and accumulator",
+    )
+    .experiment(0.3, 1e-4)
+    .component::<ReferenceSignal>("reference", &step_at_zero(100.0))
+    .component::<HydraulicForceController>(
+        "ctrl",
+        &[
+            ("compensation_gain", Real(1.0)),
+            ("supply_pressure", Real(16_166_670.0)),
+        ],
+    )
+    .component::<HydraulicActuator>("plant", &[])
+    .component::<HydraulicPowerUnit>("supply", &[])
+    .connect("reference.signal", "ctrl.force_reference")
+    .connect("ctrl.valve_command", "plant.valve_command")
+    .connect("plant.force", "ctrl.force_measured")
+    .connect("plant.position", "ctrl.position_measured")
+    .connect("plant.velocity", "ctrl.velocity_measured")
+    .connect("plant.pressure_a", "ctrl.pressure_a_measured")
+    .connect("plant.pressure_b", "ctrl.pressure_b_measured")
+    .connect("plant.supply_flow", "supply.supply_flow")
+    .connect("supply.supply_pressure", "plant.supply_pressure")
 }

@@ -1,0 +1,5 @@
+//! LoadMass.so: the FMI 2.0 Co-Simulation ABI for
+//! `actuator_fmus::models::LoadMass`.
+#![allow(non_snake_case)]
+
+actuator_fmus::export_fmu!(actuator_fmus::models::LoadMass);

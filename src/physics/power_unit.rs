@@ -1,0 +1,203 @@
+//! A hydraulic power unit (docs/model-reference.md, section
+//! HydraulicPowerUnit): a constant-speed fixed-displacement pump feeds a
+//! supply line with a gas-charged accumulator, and a relief valve limits
+//! the pressure. The supply pressure p_s (gauge) obeys:
+//!
+//! * relief:       Q_r = K_r max(0, p_s - p_r)
+//! * accumulator:  P = p_s + p_atm, P_0 = precharge + p_atm (absolute);
+//!   V_oil = V_0 (1 - (P_0/P)^(1/n)) for P > P_0, else 0 (the gas fills it)
+//! * capacitance:  C(p_s) = V_line/beta + C_acc,  C_acc = dV_oil/dp_s
+//!   = V_0 (P_0/P)^(1/n) / (n P) above the precharge, 0 below
+//! * supply line:  C(p_s) p_s' = Q_pump - Q_r - Q_demand
+//!
+//! C_acc jumps at the precharge (from 0 to V_0/(n P_0)), so p_s' is
+//! discontinuous there while p_s itself is continuous.
+//!
+//! The oil in the accumulator is carried as a second state beside p_s,
+//! with its own volume balance V_oil' = C_acc p_s', C_acc = V_gas/(n P),
+//! V_gas = V_0 - V_oil (from d(P V_gas^n) = 0): the same equation, but a
+//! derivative evaluation needs no power function, only two divisions. An
+//! integrator's stages are evaluated one after the other, so powf's latency
+//! (7 stages a step) was most of a step's cost: the FMU's doStep benchmark
+//! took 0.86 µs with a powf in every stage and 0.38 µs without, one run
+//! each on the same loaded machine (180 ns without on an idler one).
+//! [`Parameters::project`] resets V_oil to the gas law after every step,
+//! so the two states never drift apart.
+//!
+//! Pure oil cavitates: as in HydraulicActuator, the line cannot be drawn
+//! below -1 bar gauge; there a demand above the pump flow is not met.
+//!
+//! Stored energy, the work the oil has taken to reach p_s from 0 gauge,
+//! E = int_0^p_s p dV_stored: the line's compressed oil V_line p_s^2/(2 beta),
+//! plus the gas's polytropic compression work minus what the atmosphere
+//! gives back, W_gas - p_atm V_oil with
+//! W_gas = (P V_gas - P_0 V_0)/(n - 1) = P_0 V_0 ((V_0/V_gas)^(n-1) - 1)/(n - 1)
+//! (P_0 V_0 ln(V_0/V_gas) for n = 1).
+
+use serde::{Deserialize, Serialize};
+
+use super::fluid::ATMOSPHERIC_PRESSURE;
+use super::hydraulic::CAVITATION_PRESSURE;
+
+/// Parameters, SI units; names as in docs/model-reference.md
+/// (HydraulicPowerUnit).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Parameters {
+    /// Pump delivery Q_pump [m3/s] (constant speed, fixed displacement).
+    pub pump_flow: f64,
+    /// Relief cracking pressure p_r [Pa, gauge].
+    pub relief_pressure: f64,
+    /// Relief flow gain K_r [m3/(s.Pa)].
+    pub relief_flow_gain: f64,
+    /// Oil volume of the supply line V_line [m3].
+    pub line_volume: f64,
+    /// Accumulator (gas) volume V_0 [m3]; 0 = no accumulator.
+    pub accumulator_volume: f64,
+    /// Gas precharge pressure [Pa, gauge]; P_0 = this + p_atm.
+    pub precharge_pressure: f64,
+    /// Polytropic exponent n of the gas (1 isothermal, 1.4 adiabatic N2).
+    pub polytropic_exponent: f64,
+    /// Oil bulk modulus beta [Pa].
+    pub bulk_modulus: f64,
+}
+
+impl Default for Parameters {
+    /// [`Parameters::DEFAULT`].
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// Input held over a communication step.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    /// Flow drawn by the consumer Q_demand [m3/s] (an actuator's supply_flow).
+    pub supply_flow: f64,
+}
+
+/// State: the supply pressure p_s [Pa, gauge] and the oil in the
+/// accumulator V_oil [m3].
+pub type State = [f64; 2];
+pub const PRESSURE: usize = 0;
+pub const OIL: usize = 1;
+
+impl Parameters {
+    /// 10 l/min into 0.1 l of line and a 0.5 l accumulator precharged to
+    /// 100 bar, relief at 160 bar (HyQ's supply pressure). The FMU's
+    /// declaration takes its start values from here.
+    pub const DEFAULT: Parameters = Parameters {
+        pump_flow: 1.6667e-4,
+        relief_pressure: 16e6,
+        relief_flow_gain: 1e-9,
+        line_volume: 1e-4,
+        accumulator_volume: 5e-4,
+        precharge_pressure: 10e6,
+        polytropic_exponent: 1.4,
+        bulk_modulus: 1.3e9,
+    };
+
+    /// The steady pressure with no demand: the relief valve passes the
+    /// whole pump flow, p_r + Q_pump / K_r. The initial state.
+    pub fn steady_pressure(&self) -> f64 {
+        self.relief_pressure + self.pump_flow / self.relief_flow_gain
+    }
+
+    pub fn initial_state(&self) -> State {
+        let p = self.steady_pressure();
+        [p, self.accumulator_oil(p)]
+    }
+
+    /// Q_r [m3/s] at supply pressure p.
+    pub fn relief_flow(&self, p: f64) -> f64 {
+        self.relief_flow_gain * (p - self.relief_pressure).max(0.0)
+    }
+
+    /// P_0, the absolute precharge [Pa].
+    fn precharge_absolute(&self) -> f64 {
+        self.precharge_pressure + ATMOSPHERIC_PRESSURE
+    }
+
+    /// Whether the gas is compressed beyond its precharge at pressure p
+    /// (else the accumulator is empty).
+    fn charged(&self, p: f64) -> bool {
+        self.accumulator_volume > 0.0 && p > self.precharge_pressure
+    }
+
+    /// V_oil [m3]: oil in the accumulator at supply pressure p, by the gas law.
+    pub fn accumulator_oil(&self, p: f64) -> f64 {
+        if self.charged(p) {
+            let big_p = p + ATMOSPHERIC_PRESSURE;
+            // 1 - (P_0/P)^(1/n) loses digits just above the precharge, but
+            // only about 1e-16 V_0 in absolute terms.
+            let gas = (self.precharge_absolute() / big_p).powf(1.0 / self.polytropic_exponent);
+            self.accumulator_volume * (1.0 - gas)
+        } else {
+            0.0
+        }
+    }
+
+    /// C_acc = dV_oil/dp [m3/Pa] = V_gas/(n P) with V_gas = V_0 - V_oil,
+    /// from the state's oil volume; 0 at or below the precharge.
+    pub fn accumulator_capacitance(&self, s: &State) -> f64 {
+        let p = s[PRESSURE];
+        if self.charged(p) {
+            (self.accumulator_volume - s[OIL])
+                / (self.polytropic_exponent * (p + ATMOSPHERIC_PRESSURE))
+        } else {
+            0.0
+        }
+    }
+
+    /// C = V_line/beta + C_acc [m3/Pa].
+    pub fn capacitance(&self, s: &State) -> f64 {
+        self.line_volume / self.bulk_modulus + self.accumulator_capacitance(s)
+    }
+
+    /// [p_s', V_oil'].
+    pub fn derivatives(&self, u: &Inputs, s: &State) -> State {
+        let p = s[PRESSURE];
+        let net = self.pump_flow - self.relief_flow(p) - u.supply_flow;
+        if p <= CAVITATION_PRESSURE && net < 0.0 {
+            return [0.0, 0.0];
+        }
+        let c_acc = self.accumulator_capacitance(s);
+        let dp = net / (self.line_volume / self.bulk_modulus + c_acc);
+        [dp, c_acc * dp]
+    }
+
+    /// After every accepted integrator step: the cavitation floor, and the
+    /// oil volume back on the gas law.
+    pub fn project(&self, s: &mut State) {
+        s[PRESSURE] = s[PRESSURE].max(CAVITATION_PRESSURE);
+        s[OIL] = self.accumulator_oil(s[PRESSURE]);
+    }
+
+    /// p_s Q_pump [W].
+    pub fn pump_power(&self, p: f64) -> f64 {
+        p * self.pump_flow
+    }
+
+    /// E [J]: energy stored in the line's oil and the accumulator's gas at
+    /// the state, relative to 0 gauge (module documentation).
+    pub fn stored_energy(&self, s: &State) -> f64 {
+        let p = s[PRESSURE];
+        let line = self.line_volume * p * p / (2.0 * self.bulk_modulus);
+        if !self.charged(p) {
+            return line;
+        }
+        let n = self.polytropic_exponent;
+        let (v_0, p_0) = (self.accumulator_volume, self.precharge_absolute());
+        let v_gas = v_0 - s[OIL];
+        let work = if n - 1.0 > 1e-4 {
+            // Cancellation costs about 1e-16 P_0 V_0/(n - 1): 1e-12 of P_0 V_0 here.
+            ((p + ATMOSPHERIC_PRESSURE) * v_gas - p_0 * v_0) / (n - 1.0)
+        } else {
+            // P_0 V_0 l expm1(a)/a, l = ln(V_0/V_gas), a = (n - 1) l: n = 1 is its limit.
+            let l = (v_0 / v_gas).ln();
+            let a = (n - 1.0) * l;
+            let ratio = if a == 0.0 { 1.0 } else { a.exp_m1() / a };
+            p_0 * v_0 * l * ratio
+        };
+        line + work - ATMOSPHERIC_PRESSURE * s[OIL]
+    }
+}
