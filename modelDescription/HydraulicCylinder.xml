@@ -251,14 +251,14 @@
       <Unknown index="13" dependencies="3"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="4" dependencies="3 14 15 26 32 33 34 35"/>
+      <Unknown index="4" dependencies="2 3 14 15 26 32 33 34 35"/>
       <Unknown index="5" dependencies="14 15 26"/>
       <Unknown index="6" dependencies="14 15 26"/>
       <Unknown index="7" dependencies="26"/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies="2 14 15 16 17 18 19 26 31"/>
-      <Unknown index="10" dependencies="14 15 20 22 23 26 27"/>
-      <Unknown index="11" dependencies="14 15 22 23 26 27 29 30"/>
+      <Unknown index="10" dependencies="14 15 20 21 22 23 26 27"/>
+      <Unknown index="11" dependencies="14 15 20 21 22 23 26 27 29 30"/>
       <Unknown index="12" dependencies="14 15 20 21 22 23 26 27 30"/>
       <Unknown index="13" dependencies="3 14 15 26 32 33 34 35"/>
       <Unknown index="38" dependencies="14 15 26"/>

@@ -98,3 +98,24 @@ fn outputs_depend_directly_only_on_the_inputs_they_declare() {
     let failures = FAILURES.with(|f| std::mem::take(&mut *f.borrow_mut()));
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+fn initial_unknowns_list_declared_feedthrough<M: FmuModel>() {
+    use actuator_fmus::fmi2::model_description::{feedthrough_indices, initial_dependencies};
+    let vars = M::variables();
+    for (u, deps) in initial_dependencies::<M>() {
+        for k in feedthrough_indices(vars, u) {
+            assert!(
+                deps.contains(&k),
+                "{}: initial unknown {} does not list {}, from which it declares feedthrough",
+                M::NAME,
+                vars[u].name,
+                vars[k].name
+            );
+        }
+    }
+}
+
+#[test]
+fn initial_unknowns_depend_on_the_inputs_their_outputs_read_directly() {
+    actuator_fmus::each_fmu!(initial_unknowns_list_declared_feedthrough);
+}

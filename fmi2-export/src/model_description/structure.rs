@@ -4,7 +4,8 @@
 //! computed from the state in doStep or at initialisation.
 //! Initial unknowns' dependencies are found by perturbing each known
 //! (parameter or input) and re-running the model's initialisation, so they
-//! cannot drift from the equations. Values chosen by a search
+//! cannot drift from the equations, together with the output's declared
+//! feedthrough. Values chosen by a search
 //! ([`crate::Variable::searched`]) depend on every parameter.
 
 use super::schema::{ModelStructure, Unknown, Unknowns};
@@ -130,6 +131,15 @@ pub fn initial_dependencies<M: FmuModel>() -> Vec<(usize, Vec<usize>)> {
         }
     }
     for (d, &u) in deps.iter_mut().zip(&unknowns) {
+        // An output that depends directly on an input at every
+        // communication point does so at initialisation too, also where the
+        // two perturbed points do not show it (a rod-port force that only an
+        // end stop makes depend on the rod position).
+        for k in feedthrough_indices(vars, u) {
+            if !d.contains(&k) {
+                d.push(k);
+            }
+        }
         if vars[u].searched {
             *d = (0..vars.len())
                 .filter(|&k| vars[k].causality == Causality::Parameter)
