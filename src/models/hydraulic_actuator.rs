@@ -40,6 +40,19 @@ pub const TOLERANCES: Tolerances<6> = Tolerances {
 
 type H = HydraulicActuator;
 
+/// 0.3 s (seed 000 Fig. 5) at the 0.1 ms controller period, tolerance
+/// DEFAULT_RTOL: HydraulicActuator's and HydraulicCylinder's.
+pub const HYDRAULIC_EXPERIMENT: DefaultExperiment = DefaultExperiment {
+    start_time: 0.0,
+    stop_time: 0.3,
+    tolerance: DEFAULT_RTOL,
+    step_size: 1e-4,
+};
+
+/// The valve and chamber equations' references beside seed 000.
+pub const MERRITT: &str = "H. E. Merritt, Hydraulic Control Systems, Wiley, 1967.";
+pub const DORMAND_PRINCE: &str = "E. Hairer, S. P. Nørsett, G. Wanner, Solving Ordinary Differential Equations I, Springer, 1993 (Dormand–Prince 5(4)).";
+
 /// The paper the seed 000 FMUs follow.
 pub const SEED_000: &str = "T. Boaventura, M. Focchi, M. Frigerio, J. Buchli, C. Semini, G. A. Medrano-Cerda, \
      D. G. Caldwell, \"On the role of load motion compensation in high-performance force control\", \
@@ -102,6 +115,14 @@ static VARIABLES: LazyLock<Vec<Variable<H>>> = LazyLock::new(|| {
     v
 });
 
+/// The rules between parameters of a cylinder whose supply and tank
+/// pressures are inputs, and between its effect parameters.
+pub fn validate_ported(p: &Parameters, e: &Effects) -> Result<(), ModelError> {
+    let error = |(name, value, why)| ModelError::parameter(name, value, why);
+    p.validate_cylinder().map_err(error)?;
+    e.validate().map_err(error)
+}
+
 impl HydraulicActuator {
     /// The state at the communication point.
     pub fn state(&self) -> State {
@@ -120,12 +141,7 @@ impl FmuModel for HydraulicActuator {
     const NAME: &'static str = "HydraulicActuator";
     const DESCRIPTION: &'static str =
         "Valve-controlled asymmetric hydraulic cylinder driving a mass (HyQ HFE joint, seed 000)";
-    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 0.3,
-        tolerance: DEFAULT_RTOL,
-        step_size: 1e-4,
-    };
+    const DEFAULT_EXPERIMENT: DefaultExperiment = HYDRAULIC_EXPERIMENT;
 
     fn variables() -> &'static [Variable<Self>] {
         &VARIABLES
@@ -136,8 +152,8 @@ impl FmuModel for HydraulicActuator {
             body_html: include_str!("hydraulic_actuator.html"),
             references: &[
                 SEED_000,
-                "H. E. Merritt, Hydraulic Control Systems, Wiley, 1967.",
-                "E. Hairer, S. P. Nørsett, G. Wanner, Solving Ordinary Differential Equations I, Springer, 1993 (Dormand–Prince 5(4)).",
+                MERRITT,
+                DORMAND_PRINCE,
                 "J. Rang, L. Angermann, New Rosenbrock W-methods of order 3 for partial differential algebraic equations of index 1, BIT Numerical Mathematics 45, 2005 (ROS34PW2, used with friction).",
             ],
         }
@@ -147,9 +163,7 @@ impl FmuModel for HydraulicActuator {
     /// any finite values are accepted, a supply below the tank pressure
     /// drives oil backwards through the valve (the orifices are signed).
     fn validate(&self) -> Result<(), ModelError> {
-        let error = |(name, value, why)| ModelError::parameter(name, value, why);
-        self.p.validate_cylinder().map_err(error)?;
-        self.e.validate().map_err(error)
+        validate_ported(&self.p, &self.e)
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {

@@ -7,7 +7,9 @@ use std::sync::LazyLock;
 
 use serde::{Deserialize, Serialize};
 
-use super::hydraulic_actuator::{DEFAULT_RTOL, SEED_000, TOLERANCES};
+use super::hydraulic_actuator::{
+    validate_ported, DORMAND_PRINCE, HYDRAULIC_EXPERIMENT, MERRITT, SEED_000, TOLERANCES,
+};
 use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Provenance, Variable};
 use crate::physics::hydraulic::{self, Effects, Parameters, State};
 use crate::solver::{self, StepControl, Tolerances};
@@ -129,12 +131,7 @@ impl FmuModel for HydraulicCylinder {
     const NAME: &'static str = "HydraulicCylinder";
     const DESCRIPTION: &'static str =
         "Valve-controlled asymmetric hydraulic cylinder with a rod port (HydraulicActuator without its load)";
-    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 0.3,
-        tolerance: DEFAULT_RTOL,
-        step_size: 1e-4,
-    };
+    const DEFAULT_EXPERIMENT: DefaultExperiment = HYDRAULIC_EXPERIMENT;
 
     fn variables() -> &'static [Variable<Self>] {
         &VARIABLES
@@ -143,18 +140,12 @@ impl FmuModel for HydraulicCylinder {
     fn documentation() -> Documentation {
         Documentation {
             body_html: include_str!("hydraulic_cylinder.html"),
-            references: &[
-                SEED_000,
-                "H. E. Merritt, Hydraulic Control Systems, Wiley, 1967.",
-                "E. Hairer, S. P. Nørsett, G. Wanner, Solving Ordinary Differential Equations I, Springer, 1993 (Dormand–Prince 5(4)).",
-            ],
+            references: &[SEED_000, MERRITT, DORMAND_PRINCE],
         }
     }
 
     fn validate(&self) -> Result<(), ModelError> {
-        let error = |(name, value, why)| ModelError::parameter(name, value, why);
-        self.p.validate_cylinder().map_err(error)?;
-        self.e.validate().map_err(error)
+        validate_ported(&self.p, &self.e)
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {

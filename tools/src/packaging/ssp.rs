@@ -124,6 +124,11 @@ impl SystemSpec {
         self
     }
 
+    /// Apply a group of connections (or components) shared by systems.
+    pub fn wired(self, wiring: fn(Self) -> Self) -> Self {
+        wiring(self)
+    }
+
     pub fn connect(mut self, from: &'static str, to: &'static str) -> Self {
         self.connections.push((from, to));
         self

@@ -80,13 +80,19 @@ pub fn hydraulic_force_loop() -> SystemSpec {
     .component::<ReferenceSignal>("reference", &step_at_zero(100.0))
     .component::<HydraulicForceController>("ctrl", &[("compensation_gain", Real(1.0))])
     .component::<HydraulicActuator>("plant", &[])
-    .connect("reference.signal", "ctrl.force_reference")
-    .connect("ctrl.valve_command", "plant.valve_command")
-    .connect("plant.force", "ctrl.force_measured")
-    .connect("plant.position", "ctrl.position_measured")
-    .connect("plant.velocity", "ctrl.velocity_measured")
-    .connect("plant.pressure_a", "ctrl.pressure_a_measured")
-    .connect("plant.pressure_b", "ctrl.pressure_b_measured")
+    .wired(force_loop_wiring)
+}
+
+/// The E2 loop's connections: reference -> HydraulicForceController `ctrl`
+/// -> HydraulicActuator `plant` and its measured signals back.
+fn force_loop_wiring(spec: SystemSpec) -> SystemSpec {
+    spec.connect("reference.signal", "ctrl.force_reference")
+        .connect("ctrl.valve_command", "plant.valve_command")
+        .connect("plant.force", "ctrl.force_measured")
+        .connect("plant.position", "ctrl.position_measured")
+        .connect("plant.velocity", "ctrl.velocity_measured")
+        .connect("plant.pressure_a", "ctrl.pressure_a_measured")
+        .connect("plant.pressure_b", "ctrl.pressure_b_measured")
 }
 
 /// Seed 000 Fig. 6 (E3): a 10 N.m torque step at t = 0 on the HyQ HAA
@@ -158,13 +164,7 @@ pub fn hydraulic_force_loop_on_power_unit() -> SystemSpec {
     )
     .component::<HydraulicActuator>("plant", &[])
     .component::<HydraulicPowerUnit>("supply", &[])
-    .connect("reference.signal", "ctrl.force_reference")
-    .connect("ctrl.valve_command", "plant.valve_command")
-    .connect("plant.force", "ctrl.force_measured")
-    .connect("plant.position", "ctrl.position_measured")
-    .connect("plant.velocity", "ctrl.velocity_measured")
-    .connect("plant.pressure_a", "ctrl.pressure_a_measured")
-    .connect("plant.pressure_b", "ctrl.pressure_b_measured")
+    .wired(force_loop_wiring)
     .connect("plant.supply_flow", "supply.supply_flow")
     .connect("supply.supply_pressure", "plant.supply_pressure")
 }
