@@ -4,17 +4,34 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# chromium: the headless browser tests/python/test_report.py renders the report in.
-DEB_PACKAGES=(libclang-dev pkg-config chromium)
-missing=()
-for p in "${DEB_PACKAGES[@]}"; do
-    dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
+SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+updated=""
+# Install the missing ones of the given Debian packages; fails if apt-get does.
+install_missing() {
+    local missing=() p
+    for p in "$@"; do
+        dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+    done
+    [ ${#missing[@]} -eq 0 ] && return 0
     echo "setup: installing Debian packages: ${missing[*]}"
-    SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-    $SUDO apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}"
+    if [ -z "$updated" ]; then
+        $SUDO apt-get update -qq && updated=1
+    fi
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
+}
+
+# chromium: the headless browser tests/python/test_report.py renders the report in.
+install_missing libclang-dev pkg-config chromium
+
+# The win64 and aarch64-linux FMU binaries (scripts/cross.sh, docs/platforms.md):
+# Debian's rustc-web compiler (/usr/bin/rustc, 1.96 on Debian 12) and its std
+# sources, the mingw-w64 and aarch64 GNU toolchains with the aarch64 libc;
+# and what runs them in tests/python/test_cross_platforms.py: Wine, qemu-user.
+# Without them the build makes linux64-only archives; CROSS=0 skips them.
+if [ "${CROSS:-1}" != 0 ]; then
+    install_missing rustc-web rust-web-src gcc-mingw-w64-x86-64 gcc-aarch64-linux-gnu \
+        libc6-dev-arm64-cross wine wine64 qemu-user ||
+        echo "setup: could not install the cross toolchain (apt-get failed); the archives will hold linux64 binaries only"
 fi
 
 if [ ! -x .venv/bin/python ]; then

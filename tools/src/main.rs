@@ -42,9 +42,14 @@ enum Command {
     },
     /// Package every FMU as <out>/<Name>.fmu from the built shared libraries, and every system as <out>/<System>.ssp.
     Package {
-        /// Where cargo put lib<Name>.so.
+        /// Where cargo put lib<Name>.so (binaries/linux64).
         #[arg(long, default_value = "target/release")]
         lib_dir: PathBuf,
+        /// A further platform: binaries/NAME/ from the libraries cargo built into DIR
+        /// (<Name>.dll for win*, lib<Name>.so otherwise); repeatable. scripts/cross.sh
+        /// prints these for win64 and aarch64-linux (docs/platforms.md).
+        #[arg(long = "platform", value_name = "NAME=DIR", value_parser = packaging::Platform::parse)]
+        platforms: Vec<packaging::Platform>,
         #[arg(long, default_value = "dist")]
         out: PathBuf,
     },
@@ -83,9 +88,15 @@ fn main() -> ExitCode {
 fn run(command: Command) -> Result<()> {
     match command {
         Command::ModelDescription { out, guids, check } => model_descriptions(&out, &guids, check),
-        Command::Package { lib_dir, out } => {
+        Command::Package {
+            lib_dir,
+            platforms,
+            out,
+        } => {
+            let mut all = vec![packaging::Platform::linux64(&lib_dir)];
+            all.extend(platforms);
             for fmu in packaging::all_fmus() {
-                let path = packaging::write_fmu(&fmu, &lib_dir, &out)?;
+                let path = packaging::write_fmu_for(&fmu, &all, &out)?;
                 println!("wrote {}", path.display());
             }
             for system in packaging::systems::all_systems() {

@@ -1,5 +1,6 @@
 //! Writing `<Name>.fmu` archives: modelDescription.xml, the shared library
-//! and documentation/index.html, all generated from the model declaration;
+//! of each platform ([`Platform`]) and documentation/index.html, all
+//! generated from the model declaration;
 //! and `<System>.ssp` files of closed loops ([`systems`]).
 
 mod ssd_build;
@@ -10,7 +11,7 @@ pub mod systems;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 
 use actuator_fmus::fmi2::FmuModel;
 use actuator_fmus::models::{for_each_fmu, FmuVisitor};
@@ -87,25 +88,137 @@ pub fn library_path(lib_dir: &Path, name: &str) -> PathBuf {
     lib_dir.join(format!("lib{name}.so"))
 }
 
-/// Write `<out_dir>/<name>.fmu`; returns its path.
+/// One platform's binaries in an archive: `binaries/<name>/<id>.<ext>`,
+/// read from the directory cargo built them into (docs/platforms.md).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Platform {
+    /// The folder under `binaries/`: `linux64`, `win64`, `aarch64-linux`, ...
+    pub name: String,
+    pub lib_dir: PathBuf,
+}
+
+impl Platform {
+    /// The FMI 2.0 x86-64 Linux platform, from `lib_dir`.
+    pub fn linux64(lib_dir: &Path) -> Self {
+        Platform {
+            name: "linux64".into(),
+            lib_dir: lib_dir.to_path_buf(),
+        }
+    }
+
+    /// `NAME=DIR`, as `actuator-fmus package --platform` takes it.
+    pub fn parse(text: &str) -> Result<Self> {
+        let Some((name, dir)) = text.split_once('=') else {
+            bail!("--platform {text:?}: expected NAME=DIR, e.g. win64=target/cross/x86_64-pc-windows-gnu/release");
+        };
+        if name.is_empty()
+            || !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+        {
+            bail!("--platform {text:?}: {name:?} is not a folder name (letters, digits, - and _)");
+        }
+        if dir.is_empty() {
+            bail!("--platform {text:?}: no directory after '='");
+        }
+        Ok(Platform {
+            name: name.into(),
+            lib_dir: dir.into(),
+        })
+    }
+
+    fn is_windows(&self) -> bool {
+        self.name.starts_with("win") || self.name.ends_with("-windows")
+    }
+
+    fn is_darwin(&self) -> bool {
+        self.name.starts_with("darwin") || self.name.ends_with("-darwin")
+    }
+
+    /// The shared library `cargo build` writes for model `id` on this
+    /// platform: `<id>.dll` on Windows, `lib<id>.dylib` on macOS, `lib<id>.so`
+    /// elsewhere.
+    pub fn built_library(&self, id: &str) -> PathBuf {
+        self.lib_dir.join(if self.is_windows() {
+            format!("{id}.dll")
+        } else if self.is_darwin() {
+            format!("lib{id}.dylib")
+        } else {
+            format!("lib{id}.so")
+        })
+    }
+
+    /// Its place in the archive: `binaries/<platform>/<id>.<dll|dylib|so>`.
+    pub fn archive_member(&self, id: &str) -> String {
+        let ext = if self.is_windows() {
+            "dll"
+        } else if self.is_darwin() {
+            "dylib"
+        } else {
+            "so"
+        };
+        format!("binaries/{}/{id}.{ext}", self.name)
+    }
+}
+
+/// Write `<out_dir>/<name>.fmu` with the linux64 binary from `lib_dir`;
+/// returns its path.
 pub fn write_fmu(entry: &FmuEntry, lib_dir: &Path, out_dir: &Path) -> Result<PathBuf> {
-    let lib = library_path(lib_dir, entry.name);
-    let binary = std::fs::read(&lib).with_context(|| {
-        format!(
-            "cannot read {} (build it first: cargo build --release --workspace)",
-            lib.display()
-        )
-    })?;
+    write_fmu_for(entry, &[Platform::linux64(lib_dir)], out_dir)
+}
+
+/// Write `<out_dir>/<name>.fmu` with one binary per platform and the one
+/// modelDescription.xml they share; returns its path. A binary that does not
+/// carry the model description's GUID (built from other sources than this
+/// tool's, e.g. a stale cross build) is refused.
+pub fn write_fmu_for(entry: &FmuEntry, platforms: &[Platform], out_dir: &Path) -> Result<PathBuf> {
+    let guid = (entry.guid)();
+    let mut files = vec![Member::deflated(
+        "modelDescription.xml",
+        (entry.model_description)(),
+    )];
+    for (i, platform) in platforms.iter().enumerate() {
+        if platforms[..i].iter().any(|p| p.name == platform.name) {
+            bail!("platform {} given twice", platform.name);
+        }
+        let lib = platform.built_library(entry.name);
+        let binary = std::fs::read(&lib).with_context(|| {
+            format!(
+                "cannot read {} (build it first: {})",
+                lib.display(),
+                if platform.name == "linux64" {
+                    "cargo build --release --workspace"
+                } else {
+                    "scripts/cross.sh"
+                }
+            )
+        })?;
+        if !contains(&binary, guid.as_bytes()) {
+            bail!(
+                "{} does not carry the GUID {guid} of {}'s model description: it was built \
+                 from other sources; rebuild it",
+                lib.display(),
+                entry.name
+            );
+        }
+        files.push(Member::deflated(
+            platform.archive_member(entry.name),
+            binary,
+        ));
+    }
+    files.push(Member::deflated(
+        "documentation/index.html",
+        (entry.documentation)(),
+    ));
     std::fs::create_dir_all(out_dir)
         .with_context(|| format!("cannot create {}", out_dir.display()))?;
     let path = out_dir.join(format!("{}.fmu", entry.name));
-    let files = [
-        Member::deflated("modelDescription.xml", (entry.model_description)()),
-        Member::deflated(format!("binaries/linux64/{}.so", entry.name), binary),
-        Member::deflated("documentation/index.html", (entry.documentation)()),
-    ];
     write_zip(&path, files)?;
     Ok(path)
+}
+
+fn contains(haystack: &[u8], needle: &[u8]) -> bool {
+    needle.is_empty() || haystack.windows(needle.len()).any(|w| w == needle)
 }
 
 /// One file of an archive.
@@ -148,4 +261,54 @@ pub(crate) fn write_zip(path: &Path, members: impl IntoIterator<Item = Member>) 
     }
     zip.finish()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn platform_names_and_files() {
+        let win = Platform::parse("win64=target/cross/x86_64-pc-windows-gnu/release").unwrap();
+        assert_eq!(win.name, "win64");
+        assert_eq!(
+            win.built_library("SeaPlant"),
+            Path::new("target/cross/x86_64-pc-windows-gnu/release/SeaPlant.dll")
+        );
+        assert_eq!(
+            win.archive_member("SeaPlant"),
+            "binaries/win64/SeaPlant.dll"
+        );
+        let arm = Platform::parse("aarch64-linux=d").unwrap();
+        assert_eq!(arm.built_library("SeaPlant"), Path::new("d/libSeaPlant.so"));
+        assert_eq!(
+            arm.archive_member("SeaPlant"),
+            "binaries/aarch64-linux/SeaPlant.so"
+        );
+        let linux = Platform::linux64(Path::new("target/release"));
+        assert_eq!(linux.archive_member("X"), "binaries/linux64/X.so");
+        assert_eq!(
+            linux.built_library("X"),
+            library_path(Path::new("target/release"), "X")
+        );
+        for bad in ["win64", "=dir", "win/64=dir", "win64="] {
+            assert!(Platform::parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn a_binary_without_the_guid_is_refused() {
+        let fmu = all_fmus().into_iter().next().unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let lib = Platform::linux64(dir.path()).built_library(fmu.name);
+        std::fs::write(&lib, b"not this model's binary").unwrap();
+        let err = write_fmu(&fmu, dir.path(), dir.path()).unwrap_err();
+        assert!(err.to_string().contains("does not carry the GUID"), "{err}");
+        let mut ok = b"...".to_vec();
+        ok.extend((fmu.guid)().as_bytes());
+        std::fs::write(&lib, ok).unwrap();
+        write_fmu(&fmu, dir.path(), dir.path()).unwrap();
+        let twice = [Platform::linux64(dir.path()), Platform::linux64(dir.path())];
+        assert!(write_fmu_for(&fmu, &twice, dir.path()).is_err());
+    }
 }
