@@ -186,10 +186,11 @@ fn threads_reuse_and_ranges_do_not_change_a_byte() {
 #[test]
 fn a_reused_controller_state_is_the_freshly_tuned_one() {
     // The auto-tuned controller is initialised once per compensation gain
-    // and its state restored for the other masses: same CSV as fresh
-    // instances for every design.
+    // and its state restored for the other masses (on 2 threads also from
+    // the other thread's serialised state): same CSV as fresh instances
+    // for every design.
     let ssp = dist("HydraulicForceLoop.ssp");
-    let args = |fresh: bool| {
+    let args = |fresh: bool, threads: &str| {
         let mut a = vec![
             ssp.to_str().unwrap().to_string(),
             "--vary".into(),
@@ -203,15 +204,15 @@ fn a_reused_controller_state_is_the_freshly_tuned_one() {
             "--stop".into(),
             "0.1".into(),
             "--threads".into(),
-            "1".into(),
+            threads.into(),
         ];
         if fresh {
             a.push("--fresh".into());
         }
         a
     };
-    let run = |fresh| {
-        let a = args(fresh);
+    let run = |fresh, threads| {
+        let a = args(fresh, threads);
         let o = sweep(&a.iter().map(String::as_str).collect::<Vec<_>>());
         assert!(o.status.success());
         (
@@ -219,13 +220,18 @@ fn a_reused_controller_state_is_the_freshly_tuned_one() {
             String::from_utf8(o.stderr).unwrap(),
         )
     };
-    let (reused, log) = run(false);
-    let (fresh, _) = run(true);
-    assert_eq!(reused, fresh);
-    // 4 designs x 3 FMUs: the reference and plant-independent controller
-    // states come back from saved states.
-    assert!(log.contains("restored from saved states"), "{log}");
-    assert!(!log.contains(" 0 restored"), "{log}");
+    let (fresh, _) = run(true, "1");
+    for threads in ["1", "2"] {
+        let (reused, log) = run(false, threads);
+        assert_eq!(reused, fresh);
+        // Each of the 2 controllers, 2 plants and the reference is
+        // initialised once, whatever the thread count, and the 4 designs x
+        // 3 FMUs restore their states.
+        assert!(
+            log.contains("(5 FMU initialisations, 12 restored from saved states"),
+            "{log}"
+        );
+    }
 }
 
 #[test]

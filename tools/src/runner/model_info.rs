@@ -62,6 +62,10 @@ pub struct ModelInfo {
     /// CoSimulation canGetAndSetFMUstate: instances can save and restore
     /// their state (sweeps keep initialised states for reuse).
     pub can_get_and_set_state: bool,
+    /// CoSimulation canSerializeFMUstate: a saved state can be copied out
+    /// as bytes and loaded into another instance (sweep threads share
+    /// initialised states this way).
+    pub can_serialize_state: bool,
 }
 
 impl ModelInfo {
@@ -121,14 +125,17 @@ impl ModelInfo {
                 step: e.step_size,
             })
             .unwrap_or_default();
+        let flag = |v: Option<String>| v.is_some_and(|v| v == "true" || v == "1");
+        let (get_and_set, serialize) = md
+            .co_simulation
+            .map(|c| (c.can_get_and_set_state, c.can_serialize_state))
+            .unwrap_or_default();
         Ok(ModelInfo {
             model_name: md.model_name,
             vars,
             experiment,
-            can_get_and_set_state: md
-                .co_simulation
-                .and_then(|c| c.can_get_and_set_state)
-                .is_some_and(|v| v == "true" || v == "1"),
+            can_get_and_set_state: flag(get_and_set),
+            can_serialize_state: flag(serialize),
         })
     }
 }
@@ -151,6 +158,8 @@ struct Md {
 struct CoSimulationAttrs {
     #[serde(rename = "@canGetAndSetFMUstate")]
     can_get_and_set_state: Option<String>,
+    #[serde(rename = "@canSerializeFMUstate")]
+    can_serialize_state: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -255,5 +264,6 @@ mod tests {
         assert_eq!(md.var("signal").unwrap().causality, "output");
         assert_eq!(md.experiment.step, Some(1e-4));
         assert!(md.can_get_and_set_state);
+        assert!(md.can_serialize_state);
     }
 }

@@ -23,6 +23,7 @@ pub struct Fmu {
 impl Fmu {
     /// Import an FMU from its bytes; `origin` names it in errors.
     pub fn load(bytes: Vec<u8>, origin: &str) -> Result<Rc<Fmu>> {
+        let bytes = host_binaries_only(bytes).with_context(|| origin.to_string())?;
         let import: Fmi2Import = fmi::import::new(std::io::Cursor::new(bytes))
             .map_err(|e| anyhow!("cannot import {origin}: {e}"))?;
         let path = import.archive_path().join("modelDescription.xml");
@@ -34,6 +35,36 @@ impl Fmu {
         }
         Ok(Rc::new(Fmu { import, info }))
     }
+}
+
+/// The `binaries/` folder of the platform this program runs on.
+const HOST_PLATFORM: &str = if cfg!(target_os = "windows") {
+    "binaries/win64/"
+} else if cfg!(target_arch = "aarch64") {
+    "binaries/aarch64-linux/"
+} else {
+    "binaries/linux64/"
+};
+
+/// The archive without other platforms' binaries, which the importer would
+/// otherwise unpack for every FMU a sweep thread loads (a three-platform
+/// archive took 25-31 ms to load instead of 11-18). Entries are copied
+/// compressed as they are; an archive with one platform is returned as is.
+fn host_binaries_only(bytes: Vec<u8>) -> Result<Vec<u8>> {
+    let mut zip =
+        zip::ZipArchive::new(std::io::Cursor::new(&bytes[..])).context("not a zip archive")?;
+    let foreign = |name: &str| name.starts_with("binaries/") && !name.starts_with(HOST_PLATFORM);
+    if !zip.file_names().any(|n| foreign(n) && !n.ends_with('/')) {
+        return Ok(bytes);
+    }
+    let mut out = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    for i in 0..zip.len() {
+        let entry = zip.by_index_raw(i)?;
+        if !foreign(entry.name()) {
+            out.raw_copy_file(entry)?;
+        }
+    }
+    Ok(out.finish()?.into_inner())
 }
 
 pub struct Slave {
@@ -94,6 +125,29 @@ impl Slave {
     pub fn restore_state(&mut self, state: &FmuState, time: f64) -> Result<()> {
         let r: Result<Fmi2Res, Fmi2Error> = self.inst.set_fmu_state(state).into();
         self.check("fmi2SetFMUstate", time, r)
+    }
+
+    /// fmi2SerializeFMUstate of a state this instance saved: bytes that any
+    /// instance of the same FMU can load.
+    pub fn serialize_state(&mut self, state: &FmuState, time: f64) -> Result<Vec<u8>> {
+        self.inst.serialize_fmu_state(state).map_err(|e| {
+            anyhow!(
+                "{}: fmi2SerializeFMUstate at t = {time} s failed ({e}){}",
+                self.label(),
+                said(&self.name)
+            )
+        })
+    }
+
+    /// fmi2DeSerializeFMUstate: a state of this instance from serialised bytes.
+    pub fn deserialize_state(&mut self, bytes: &[u8], time: f64) -> Result<FmuState> {
+        self.inst.deserialize_fmu_state(bytes).map_err(|e| {
+            anyhow!(
+                "{}: fmi2DeSerializeFMUstate at t = {time} s failed ({e}){}",
+                self.label(),
+                said(&self.name)
+            )
+        })
     }
 
     pub fn info(&self) -> &ModelInfo {

@@ -11,17 +11,21 @@
 //! FMU that can save its state, the state right after initialisation is
 //! kept per distinct set of values given to that FMU, so a design that
 //! gives it the same values again restores that state instead of
-//! initialising again (the controllers' auto-tune runs once per distinct
-//! controller, not once per design). `--fresh` instantiates every FMU anew
-//! for every design instead; both give the same CSV, byte for byte.
+//! initialising again. For an FMU that can also serialise its state, each
+//! set of values that recurs is initialised once in the whole sweep,
+//! before the designs, by whichever thread is free, and the other threads
+//! load its serialised bytes: the controllers' auto-tune runs once per
+//! distinct controller, not once per design nor once per thread.
+//! `--fresh` instantiates every FMU anew for every design instead; both
+//! give the same CSV, byte for byte.
 //! Designs are independent, so the CSV does not depend on the number of
 //! threads, nor on `--range` splitting the design list into parts.
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::io::Write;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context, Result};
@@ -86,9 +90,127 @@ struct Job {
     signals: Vec<String>,
     /// Per metric: (signal index, reference index).
     metric_signals: Vec<(usize, Option<usize>)>,
-    /// Per slave: keep initialised states (its values repeat across designs).
-    cache_slave: Vec<bool>,
+    /// (slave, value reference, value) of the inputs at the start time.
+    at_start: Vec<(usize, u32, Value)>,
+    /// Per slave: how its initialised states are reused.
+    reuse: Vec<Reuse>,
     fresh: bool,
+}
+
+/// What a design gives one slave before initialisation: (value reference,
+/// bits of the value) of its varied variables and of its inputs at the
+/// start. Equal keys give equal initialised states.
+type Key = Vec<(u32, u64)>;
+
+/// How a slave's initialised states are reused across designs.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Reuse {
+    /// Initialised for every design: no key repeats, the FMU cannot save
+    /// its state, or `--fresh`.
+    Never,
+    /// Each thread saves and restores its own instance's states (the FMU
+    /// cannot serialise them).
+    PerThread,
+    /// Initialised once per repeated key before the designs, on any
+    /// thread, and passed to the other threads as serialised bytes.
+    Shared,
+}
+
+/// Initialised states of `Reuse::Shared` slaves, for every thread. An FMU
+/// state belongs to the instance that saved it; its serialised bytes
+/// (fmi2SerializeFMUstate) load into any instance of the same FMU.
+struct SharedStates {
+    /// (slave, design, key): the first design of each repeated key, in
+    /// design order, initialised before the designs run so that the
+    /// expensive initialisations are spread over the threads and done once.
+    todo: Vec<(usize, usize, Key)>,
+    next: AtomicUsize,
+    /// Per slave: the slot of each key in `todo`.
+    slots: Mutex<Vec<HashMap<Key, Slot>>>,
+    /// Notified when a slot is no longer `Pending`.
+    resolved: Condvar,
+}
+
+enum Slot {
+    /// Being initialised by the thread that claimed it (a thread starts
+    /// on designs only once every task is claimed).
+    Pending,
+    Ready(Arc<[u8]>),
+    /// The initialisation failed; each design with this key reports it.
+    Failed,
+}
+
+impl SharedStates {
+    fn new(todo: Vec<(usize, usize, Key)>, slaves: usize) -> Self {
+        let mut slots: Vec<HashMap<Key, Slot>> = (0..slaves).map(|_| HashMap::new()).collect();
+        for (i, _, k) in &todo {
+            slots[*i].insert(k.clone(), Slot::Pending);
+        }
+        SharedStates {
+            todo,
+            next: AtomicUsize::new(0),
+            slots: Mutex::new(slots),
+            resolved: Condvar::new(),
+        }
+    }
+
+    /// The next initialisation to do, if any is left.
+    fn claim(&self) -> Option<Task<'_>> {
+        let index = self.next.fetch_add(1, Ordering::Relaxed);
+        if index >= self.todo.len() {
+            return None;
+        }
+        Some(Task {
+            shared: self,
+            index,
+            bytes: None,
+        })
+    }
+
+    /// The serialised state of `key`, once the thread initialising it is
+    /// done (waiting for it costs less than initialising it again); `None`
+    /// if that failed or the key is not shared.
+    fn get(&self, slave: usize, key: &Key) -> Option<Arc<[u8]>> {
+        let mut slots = self.slots.lock().unwrap_or_else(|e| e.into_inner());
+        loop {
+            match slots[slave].get(key)? {
+                Slot::Pending => {}
+                Slot::Ready(bytes) => return Some(bytes.clone()),
+                Slot::Failed => return None,
+            }
+            slots = self.resolved.wait(slots).unwrap_or_else(|e| e.into_inner());
+        }
+    }
+}
+
+/// A claimed task of `SharedStates::todo`. Dropping it fills its slot:
+/// with `bytes`, or failed without them (also if its thread gives up or
+/// panics, so that no other thread waits for it forever).
+struct Task<'a> {
+    shared: &'a SharedStates,
+    index: usize,
+    bytes: Option<Vec<u8>>,
+}
+
+impl<'a> Task<'a> {
+    /// (slave, design, key).
+    fn spec(&self) -> &'a (usize, usize, Key) {
+        &self.shared.todo[self.index]
+    }
+}
+
+impl Drop for Task<'_> {
+    fn drop(&mut self) {
+        let (i, _, k) = self.spec();
+        let slot = match self.bytes.take() {
+            Some(bytes) => Slot::Ready(bytes.into()),
+            None => Slot::Failed,
+        };
+        let mut slots = self.shared.slots.lock().unwrap_or_else(|e| e.into_inner());
+        slots[*i].insert(k.clone(), slot);
+        drop(slots);
+        self.shared.resolved.notify_all();
+    }
 }
 
 /// Where the time of the designs went, summed over a worker's designs.
@@ -103,6 +225,8 @@ struct Timing {
     /// FMU initialisations done, and replaced by a saved state.
     initialised: usize,
     restored: usize,
+    /// Saved states loaded from another thread's serialised bytes.
+    loaded: usize,
 }
 
 impl Timing {
@@ -115,6 +239,7 @@ impl Timing {
         self.designs += o.designs;
         self.initialised += o.initialised;
         self.restored += o.restored;
+        self.loaded += o.loaded;
     }
 }
 
@@ -136,12 +261,7 @@ fn prepare(args: &SweepArgs) -> Result<(System, Option<Inputs>)> {
 }
 
 /// The key of what a design gives slave `i` before initialisation.
-fn key(
-    designs: &Designs,
-    row: &[Value],
-    slave: usize,
-    inputs: &[(usize, u32, Value)],
-) -> Vec<(u32, u64)> {
+fn key(designs: &Designs, row: &[Value], slave: usize, inputs: &[(usize, u32, Value)]) -> Key {
     let bits = |v: &Value| match *v {
         Value::Real(x) => x.to_bits(),
         Value::Integer(x) => x as u64,
@@ -162,35 +282,89 @@ fn key(
         .collect()
 }
 
+/// How each slave's initialised states are reused, and the initialisations
+/// of `SharedStates::todo`: the first design of each key a `Reuse::Shared`
+/// slave gets more than once in `range` (at most `CACHE_LIMIT` keys per
+/// slave), in design order.
+fn plan_reuse(
+    sys: &System,
+    designs: &Designs,
+    range: std::ops::Range<usize>,
+    at_start: &[(usize, u32, Value)],
+    fresh: bool,
+) -> (Vec<Reuse>, Vec<(usize, usize, Key)>) {
+    let mut reuse = Vec::new();
+    let mut todo = Vec::new();
+    for (i, slave) in sys.slaves.iter().enumerate() {
+        // Per key: its first design and how many designs give it.
+        let mut uses: HashMap<Key, (usize, usize)> = HashMap::new();
+        for d in range.clone() {
+            let k = key(designs, &designs.rows[d], i, at_start);
+            uses.entry(k).or_insert((d, 0)).1 += 1;
+        }
+        let mut repeated: Vec<(usize, Key)> = uses
+            .into_iter()
+            .filter(|(_, (_, n))| *n > 1)
+            .map(|(k, (d, _))| (d, k))
+            .collect();
+        let info = slave.info();
+        let r = if fresh || !info.can_get_and_set_state || repeated.is_empty() {
+            Reuse::Never
+        } else if info.can_serialize_state {
+            Reuse::Shared
+        } else {
+            Reuse::PerThread
+        };
+        if r == Reuse::Shared {
+            repeated.sort_unstable();
+            repeated.truncate(CACHE_LIMIT);
+            todo.extend(repeated.into_iter().map(|(d, k)| (i, d, k)));
+        }
+        reuse.push(r);
+    }
+    // The states the first designs need come first.
+    todo.sort_unstable_by_key(|&(i, d, _)| (d, i));
+    (reuse, todo)
+}
+
 struct Worker<'a> {
     sys: System,
     inputs: Option<Inputs>,
     probes: Vec<Probe>,
     job: &'a Job,
-    /// Per slave: initialised states by key.
-    cache: Vec<HashMap<Vec<(u32, u64)>, FmuState>>,
-    used: bool,
+    shared: &'a SharedStates,
+    /// Per slave: initialised states of this thread's instance by key.
+    states: Vec<HashMap<Key, FmuState>>,
+    /// Per slave: used since it was instantiated (reset before the next use).
+    used: Vec<bool>,
     timing: Timing,
 }
 
-/// Saved initial states kept per FMU instance and thread, at most.
+/// Saved initial states kept per FMU instance, at most.
 const CACHE_LIMIT: usize = 4096;
 
 impl<'a> Worker<'a> {
-    fn new(sys: System, inputs: Option<Inputs>, job: &'a Job, loading: Duration) -> Result<Self> {
+    fn new(
+        sys: System,
+        inputs: Option<Inputs>,
+        job: &'a Job,
+        shared: &'a SharedStates,
+        loading: Duration,
+    ) -> Result<Self> {
         let probes = job
             .signals
             .iter()
             .map(|s| super::probe(&sys, s).with_context(|| format!("--metric signal {s}")))
             .collect::<Result<Vec<_>>>()?;
-        let cache = (0..sys.slaves.len()).map(|_| HashMap::new()).collect();
+        let n = sys.slaves.len();
         Ok(Worker {
             sys,
             inputs,
             probes,
             job,
-            cache,
-            used: false,
+            shared,
+            states: (0..n).map(|_| HashMap::new()).collect(),
+            used: vec![false; n],
             timing: Timing {
                 loading,
                 ..Timing::default()
@@ -198,68 +372,119 @@ impl<'a> Worker<'a> {
         })
     }
 
-    /// Back to freshly instantiated FMUs.
-    fn renew(&mut self) -> Result<()> {
-        for (s, cache) in self.sys.slaves.iter_mut().zip(&mut self.cache) {
-            if self.job.fresh || s.reset().is_err() {
-                // The saved states belonged to the old instance.
-                cache.clear();
-                s.reinstantiate()?;
-            }
+    /// Slave `i` as freshly instantiated, before it is initialised or
+    /// restored: fmi2Reset if it has been used (a new instance with
+    /// `--fresh` or if the reset fails).
+    fn renew(&mut self, i: usize) -> Result<()> {
+        if !std::mem::replace(&mut self.used[i], true) {
+            return Ok(());
+        }
+        let s = &mut self.sys.slaves[i];
+        if self.job.fresh || s.reset().is_err() {
+            // The saved states belonged to the old instance.
+            self.states[i].clear();
+            s.reinstantiate()?;
         }
         Ok(())
     }
 
-    fn initialise(&mut self, row: &[Value]) -> Result<()> {
+    /// Initialise slave `i` for the design `row`: the system's parameter
+    /// values, the design's and the inputs at the start time.
+    fn initialise_slave(&mut self, i: usize, row: &[Value]) -> Result<()> {
         let plan = &self.job.plan;
-        let designs = &self.job.designs;
-        let at_start = self
-            .inputs
-            .as_ref()
-            .map(|i| i.at(plan.start))
-            .unwrap_or_default();
-        for i in 0..self.sys.slaves.len() {
-            let cached = self.job.cache_slave[i];
-            let k = if cached {
-                key(designs, row, i, &at_start)
-            } else {
-                Vec::new()
+        let s = &mut self.sys.slaves[i];
+        s.setup(plan.start, plan.stop)?;
+        for (j, var, value) in &self.sys.parameters {
+            if *j == i {
+                s.set(var, *value, plan.start)?;
+            }
+        }
+        for (c, value) in self.job.designs.columns.iter().zip(row) {
+            if c.slave == i {
+                s.set(&c.var, *value, plan.start)?;
+            }
+        }
+        for (j, vr, value) in &self.job.at_start {
+            if *j == i {
+                let var = s
+                    .info()
+                    .vars
+                    .iter()
+                    .find(|v| v.vr == *vr && v.causality == "input")
+                    .cloned();
+                if let Some(var) = var {
+                    s.set(&var, *value, plan.start)?;
+                }
+            }
+        }
+        s.exit_initialization(plan.start)?;
+        self.timing.initialised += 1;
+        Ok(())
+    }
+
+    /// Restore slave `i`'s saved state for key `k`, if there is one: this
+    /// instance's own, or another thread's loaded from its bytes (once).
+    fn restore(&mut self, i: usize, k: &Key) -> Result<bool> {
+        let start = self.job.plan.start;
+        let s = &mut self.sys.slaves[i];
+        if !self.states[i].contains_key(k) {
+            let Some(bytes) = self.shared.get(i, k) else {
+                return Ok(false);
             };
-            if let Some(state) = self.cache[i].get(&k).filter(|_| cached) {
-                self.sys.slaves[i].restore_state(state, plan.start)?;
-                self.timing.restored += 1;
+            let state = s.deserialize_state(&bytes, start)?;
+            self.states[i].insert(k.clone(), state);
+            self.timing.loaded += 1;
+        }
+        s.restore_state(&self.states[i][k], start)?;
+        self.timing.restored += 1;
+        Ok(true)
+    }
+
+    /// Do a task of `SharedStates::todo`: initialise its slave as its
+    /// design does, and share the state. A failure is left to the designs
+    /// with these values: each reports it in its own error row.
+    fn preinitialise(&mut self, mut task: Task) {
+        fmu_log::clear_thread();
+        let &(i, d, ref k) = task.spec();
+        let t0 = Instant::now();
+        let renewed = self.renew(i);
+        let t1 = Instant::now();
+        self.timing.resetting += t1 - t0;
+        let row = &self.job.designs.rows[d];
+        if renewed.and_then(|_| self.initialise_slave(i, row)).is_ok() {
+            task.bytes = self.save(i, k.clone()).ok();
+        }
+        self.timing.initialisation += t1.elapsed();
+    }
+
+    /// Save slave `i`'s state for this thread; its bytes for the others.
+    fn save(&mut self, i: usize, k: Key) -> Result<Vec<u8>> {
+        let start = self.job.plan.start;
+        let s = &mut self.sys.slaves[i];
+        let state = s.save_state(start)?;
+        let bytes = s.serialize_state(&state, start);
+        self.states[i].insert(k, state);
+        bytes
+    }
+
+    /// Every slave initialised for the design `row`, or restored from a
+    /// saved state of the same key.
+    fn initialise(&mut self, row: &[Value]) -> Result<()> {
+        for i in 0..self.sys.slaves.len() {
+            let reuse = self.job.reuse[i];
+            if reuse == Reuse::Never {
+                self.initialise_slave(i, row)?;
                 continue;
             }
-            let s = &mut self.sys.slaves[i];
-            s.setup(plan.start, plan.stop)?;
-            for (j, var, value) in &self.sys.parameters {
-                if *j == i {
-                    s.set(var, *value, plan.start)?;
-                }
+            let k = key(&self.job.designs, row, i, &self.job.at_start);
+            if self.restore(i, &k)? {
+                continue;
             }
-            for (c, value) in designs.columns.iter().zip(row) {
-                if c.slave == i {
-                    s.set(&c.var, *value, plan.start)?;
-                }
-            }
-            for (j, vr, value) in &at_start {
-                if *j == i {
-                    let var = s
-                        .info()
-                        .vars
-                        .iter()
-                        .find(|v| v.vr == *vr && v.causality == "input")
-                        .cloned();
-                    if let Some(var) = var {
-                        s.set(&var, *value, plan.start)?;
-                    }
-                }
-            }
-            s.exit_initialization(plan.start)?;
-            self.timing.initialised += 1;
-            if cached && self.cache[i].len() < CACHE_LIMIT {
-                let state = s.save_state(plan.start)?;
-                self.cache[i].insert(k, state);
+            self.initialise_slave(i, row)?;
+            // A shared key that gets here failed to initialise: not kept.
+            if reuse == Reuse::PerThread && self.states[i].len() < CACHE_LIMIT {
+                let state = self.sys.slaves[i].save_state(self.job.plan.start)?;
+                self.states[i].insert(k, state);
             }
         }
         Ok(())
@@ -269,10 +494,9 @@ impl<'a> Worker<'a> {
     fn run(&mut self, row: &[Value]) -> Result<Vec<f64>> {
         fmu_log::clear_thread();
         let t0 = Instant::now();
-        if self.used {
-            self.renew()?;
+        for i in 0..self.sys.slaves.len() {
+            self.renew(i)?;
         }
-        self.used = true;
         let t1 = Instant::now();
         self.timing.resetting += t1 - t0;
         let result = self.initialise(row);
@@ -457,21 +681,12 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
             )
         })
         .collect();
-    // An FMU's initialised state is worth keeping when the designs give it
-    // the same values more than once.
     let at_start = inputs
         .as_ref()
         .map(|i| i.at(plan.start))
         .unwrap_or_default();
-    let cache_slave = (0..sys.slaves.len())
-        .map(|i| {
-            let mut seen = HashSet::new();
-            let repeats = designs.rows[range.clone()]
-                .iter()
-                .any(|row| !seen.insert(key(&designs, row, i, &at_start)));
-            !args.fresh && sys.slaves[i].info().can_get_and_set_state && repeats
-        })
-        .collect();
+    let (reuse, todo) = plan_reuse(&sys, &designs, range.clone(), &at_start, args.fresh);
+    let shared = SharedStates::new(todo, sys.slaves.len());
     let job = Job {
         plan,
         designs,
@@ -479,7 +694,8 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         metrics,
         signals,
         metric_signals,
-        cache_slave,
+        at_start,
+        reuse,
         fresh: args.fresh,
     };
     let total = job.range.len();
@@ -507,8 +723,9 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     // Guided self-scheduling: a thread takes the next contiguous block of
     // designs, half the remaining work divided among the threads (at least
     // one design), in whole levels of the grid's outermost factor while
-    // that is larger: contiguous designs share more FMU values (more saved
-    // states restored), shrinking blocks keep the threads busy to the end.
+    // that is larger: contiguous designs share more FMU values (more of a
+    // thread's own saved states restored, for FMUs that cannot share
+    // theirs), shrinking blocks keep the threads busy to the end.
     let next = Mutex::new(job.range.start);
     let level = job.designs.block;
     let claim = || -> Option<std::ops::Range<usize>> {
@@ -534,6 +751,13 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     );
     bar.set_message("sweep");
     let work = |mut worker: Worker| -> Result<Timing> {
+        // The initialisations that designs share, first, on all threads.
+        while let Some(task) = shared.claim() {
+            if abort.load(Ordering::Relaxed) {
+                return Ok(worker.timing);
+            }
+            worker.preinitialise(task);
+        }
         while let Some(block) = claim() {
             for d in block {
                 if abort.load(Ordering::Relaxed) {
@@ -560,8 +784,9 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
             .map(|_| {
                 s.spawn(|| {
                     let t = Instant::now();
-                    let prepared = prepare(args)
-                        .and_then(|(sys, inputs)| Worker::new(sys, inputs, &job, t.elapsed()));
+                    let prepared = prepare(args).and_then(|(sys, inputs)| {
+                        Worker::new(sys, inputs, &job, &shared, t.elapsed())
+                    });
                     match prepared {
                         Ok(worker) => work(worker),
                         Err(e) => {
@@ -573,7 +798,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
             })
             .collect();
         // The main thread works too, on the system it has loaded.
-        let mine = Worker::new(sys, inputs, &job, loading)
+        let mine = Worker::new(sys, inputs, &job, &shared, loading)
             .and_then(|w| work(w).inspect_err(|_| abort.store(true, Ordering::Relaxed)));
         let mut all = vec![mine];
         all.extend(handles.into_iter().map(|h| {
@@ -594,7 +819,8 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     let per = |d: Duration| ms(d) / total.max(1) as f64;
     eprintln!(
         "sweep: {total} designs ({}{}) of {} on {threads} thread(s) in {wall:.3} s = {:.1} designs/s; {} failed; \
-         per design: reset {:.3} ms, initialisation {:.3} ms ({} FMU initialisations, {} restored from saved states), \
+         per design: reset {:.3} ms, initialisation {:.3} ms ({} FMU initialisations, {} restored from saved states, \
+         {} saved states passed between threads), \
          steps {:.3} ms, metrics {:.3} ms; loading {:.1} ms per thread",
         job.designs.description,
         if total == job.designs.rows.len() {
@@ -609,6 +835,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         per(timing.initialisation),
         timing.initialised,
         timing.restored,
+        timing.loaded,
         per(timing.steps),
         per(timing.metrics),
         ms(timing.loading) / threads as f64,
