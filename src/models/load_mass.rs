@@ -114,15 +114,8 @@ impl FmuModel for LoadMass {
     }
 
     fn do_step(&mut self, _time: f64, step: f64) -> Result<(), ModelError> {
-        if !self
-            .step_map
-            .as_ref()
-            .is_some_and(|m| m.is_for(&self.p, step))
-        {
-            self.step_map = Some(self.p.step_map(step));
-        }
-        let map = self.step_map.as_ref().expect("built above");
-        let next = map.advance(&self.s, &self.u);
+        let map = StepMap::cached(&mut self.step_map, &self.p, step, || self.p.step_map(step));
+        let next = load_mass::advance(map, &self.p, &self.s, &self.u);
         if !next.iter().all(|x| x.is_finite()) {
             return Err(ModelError::new(format!(
                 "state not finite after a step of {step} s (inputs F = {} N, F_ext = {} N)",

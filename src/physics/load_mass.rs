@@ -8,7 +8,9 @@
 //! u = F + F_ext, with Phi = e^(A h) and Gamma = int_0^h e^(A s) ds B
 //! (zero-order hold), as for the SEA plant.
 
-use nalgebra::{Matrix2, Matrix3, Vector2};
+use nalgebra::{Matrix2, Vector1, Vector2};
+
+use crate::solver::zoh;
 use serde::{Deserialize, Serialize};
 
 /// Parameters, SI units; names as in docs/model-reference.md (LoadMass).
@@ -76,52 +78,28 @@ impl Parameters {
             / self.mass
     }
 
-    /// The exact zero-order-hold map over a step of `h` seconds.
+    /// The exact zero-order-hold map over a step of `h` seconds, in
+    /// z = x - x_0 and v: A = [0 1; -K/M -B/M], b = [0; 1/M]. A is nilpotent
+    /// for K = B = 0 and the exponential is still exact there.
     pub fn step_map(&self, h: f64) -> StepMap {
-        // Van Loan: exp([A b; 0 0] h) = [Phi Gamma; 0 1], with
-        // A = [0 1; -K/M -B/M] and b = [0; 1/M]. A is nilpotent for K = B = 0
-        // and the exponential is still exact there (scaled Pade, nalgebra).
-        let m = Matrix3::new(
+        let a = Matrix2::new(
             0.0,
-            h,
-            0.0,
-            -self.stiffness / self.mass * h,
-            -self.damping / self.mass * h,
-            h / self.mass,
-            0.0,
-            0.0,
-            0.0,
+            1.0,
+            -self.stiffness / self.mass,
+            -self.damping / self.mass,
         );
-        let e = m.exp();
-        StepMap {
-            parameters: *self,
-            h,
-            phi: e.fixed_view::<2, 2>(0, 0).into_owned(),
-            gamma: e.fixed_view::<2, 1>(0, 2).into_owned(),
-        }
+        let b = Vector2::new(0.0, 1.0 / self.mass);
+        StepMap::new::<3>(*self, h, &a, &b)
     }
 }
 
 /// [z, v](t + h) = Phi [z, v](t) + Gamma u for one parameter set and step.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StepMap {
-    parameters: Parameters,
-    h: f64,
-    phi: Matrix2<f64>,
-    gamma: Vector2<f64>,
-}
+pub type StepMap = zoh::StepMap<Parameters, 2, 1>;
 
-impl StepMap {
-    /// Built for exactly these parameters and this step (bitwise, so that a
-    /// restored FMU state, which rebuilds its map, continues identically).
-    pub fn is_for(&self, p: &Parameters, h: f64) -> bool {
-        self.h.to_bits() == h.to_bits() && self.parameters == *p
-    }
-
-    pub fn advance(&self, s: &State, u: &Inputs) -> State {
-        let x_0 = self.parameters.position_start;
-        let z = Vector2::new(s[POSITION] - x_0, s[VELOCITY]);
-        let next = self.phi * z + self.gamma * u.total();
-        [x_0 + next[0], next[1]]
-    }
+/// One step of the map with the inputs held.
+pub fn advance(map: &StepMap, p: &Parameters, s: &State, u: &Inputs) -> State {
+    let x_0 = p.position_start;
+    let z = Vector2::new(s[POSITION] - x_0, s[VELOCITY]);
+    let next = map.advance(&z, &Vector1::new(u.total()));
+    [x_0 + next[0], next[1]]
 }

@@ -14,6 +14,8 @@
 //! with Phi = e^(A h), Gamma = int_0^h e^(A s) ds B (zero-order hold).
 
 use nalgebra::{SMatrix, SVector};
+
+use crate::solver::zoh;
 use serde::{Deserialize, Serialize};
 
 /// Parameters, SI units; names as in docs/model-reference.md (SeaPlant).
@@ -126,43 +128,16 @@ impl Parameters {
 
     /// The exact zero-order-hold map over a step of `h` seconds.
     pub fn step_map(&self, h: f64) -> StepMap {
-        // Van Loan: exp([A B; 0 0] h) = [Phi Gamma; 0 I]. nalgebra's exp is
-        // the scaled Pade approximant of Al-Mohy and Higham (2009), accurate
-        // to a few ulps of |Phi| for this well-conditioned, non-growing plant.
         let (a, b) = self.state_space();
-        let mut m = SMatrix::<f64, 6, 6>::zeros();
-        m.fixed_view_mut::<4, 4>(0, 0).copy_from(&(a * h));
-        m.fixed_view_mut::<4, 2>(0, 4).copy_from(&(b * h));
-        let e = m.exp();
-        StepMap {
-            parameters: *self,
-            h,
-            phi: e.fixed_view::<4, 4>(0, 0).into_owned(),
-            gamma: e.fixed_view::<4, 2>(0, 4).into_owned(),
-        }
+        StepMap::new::<6>(*self, h, &a, &b)
     }
 }
 
 /// x(t + h) = Phi x(t) + Gamma u for one parameter set and step size.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StepMap {
-    parameters: Parameters,
-    h: f64,
-    phi: SMatrix<f64, 4, 4>,
-    gamma: SMatrix<f64, 4, 2>,
-}
+pub type StepMap = zoh::StepMap<Parameters, 4, 2>;
 
-impl StepMap {
-    /// Built for exactly these parameters and this step (bitwise: a map
-    /// reused for a slightly different step would make a restored FMU
-    /// state, which rebuilds its map, continue differently).
-    pub fn is_for(&self, p: &Parameters, h: f64) -> bool {
-        self.h.to_bits() == h.to_bits() && self.parameters == *p
-    }
-
-    pub fn advance(&self, s: &State, u: &Inputs) -> State {
-        let x = SVector::from(*s);
-        let u = SVector::from([u.motor_current, u.external_torque]);
-        (self.phi * x + self.gamma * u).into()
-    }
+/// One step of the map with inputs u held.
+pub fn advance(map: &StepMap, s: &State, u: &Inputs) -> State {
+    let u = SVector::from([u.motor_current, u.external_torque]);
+    map.advance(&SVector::from(*s), &u).into()
 }
