@@ -149,10 +149,16 @@ impl FmuModel for HydraulicCylinder {
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {
-        let p_b = self.p.pressure_b_start;
         self.pressure_a_start = self.p.pressure_a_start();
-        self.s = [0.0, 0.0, self.pressure_a_start, p_b, 0.0, 0.0];
-        self.s = self.state();
+        let (x, v) = (self.u.rod_position, self.u.rod_velocity);
+        self.s = [
+            0.0,
+            0.0,
+            self.pressure_a_start,
+            self.p.pressure_b_start,
+            x,
+            v,
+        ];
         self.solver = StepControl::default();
         Ok(())
     }
