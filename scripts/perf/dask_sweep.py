@@ -1,16 +1,20 @@
 """`actuator-fmus sweep` on a Dask cluster: the same CSV, byte for byte.
 
-The client asks a worker for the design list (`sweep ... --list`), splits
-it into contiguous chunks of designs (guided: each about half the remaining
-designs shared among the workers, so that the last ones are small and the
-workers finish together; in whole levels of a grid's outermost variable
-while chunks are larger than that, so a chunk repeats few initialisations),
-and each Dask task runs our runner on one chunk in its worker (`actuator-fmus sweep ... --range START:END
---threads 1`: the worker's process loads the system once and runs the
-chunk's designs on the same FMU instances). The client keeps the header of
-the first chunk and concatenates the rows in design order, which is the
-thread sweep's output exactly (designs are independent and every number is
-printed in the shortest text that reads back to the same double).
+Each Dask worker thread keeps one runner process for the sweep,
+`actuator-fmus sweep ... --serve`: it loads the system once and runs every
+chunk of designs it is sent on the same FMU instances, keeping the FMUs'
+initialised states from chunk to chunk (a process per chunk paid the
+loading, 15-30 ms, and the chunk's initialisations every time). The first
+task starts one and reads the number of designs and the header from it;
+the client splits the designs into contiguous chunks (guided: each about
+half the remaining designs shared among the workers, so that the last
+ones are small and the workers finish together; in whole levels of a
+grid's outermost variable while chunks are larger than that, so a chunk
+repeats few initialisations), and each task sends its chunk to its
+thread's runner process and returns the rows. The client puts the header
+first and the rows in design order, which is the thread sweep's output
+exactly (designs are independent and every number is printed in the
+shortest text that reads back to the same double).
 
 Options for this script come first, then the sweep's own arguments as
 `actuator-fmus sweep` takes them (the system file first):
@@ -19,46 +23,148 @@ Options for this script come first, then the sweep's own arguments as
         dist/HydraulicForceLoop.ssp --vary ctrl.compensation_gain=0:1:40 \\
         --vary plant.load_mass=25:100:25 --metric 'settling_time(plant.force,reference.signal)'
 
-A LocalCluster of --workers single-threaded worker processes is started
-unless --scheduler gives the address of a running scheduler, whose workers
-must see the runner (--runner, default target/release/actuator-fmus) and
-the system file at the paths given (README: "Sweeps on a Dask cluster").
+A LocalCluster of --workers single-threaded worker processes is started,
+with the Dask settings of QUIET (an idle cluster's own CPU would
+otherwise take about a tenth of a core from the sweep), unless --scheduler
+gives the address of a running scheduler, whose workers must see the
+runner (--runner, default target/release/actuator-fmus) and the system
+file at the paths given (README: "Sweeps on a Dask cluster").
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import os
 import re
 import subprocess
 import sys
+import tempfile
+import threading
 import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 RUNNER = os.environ.get("ACTUATOR_FMUS", str(ROOT / "target" / "release" / "actuator-fmus"))
 
-
-def _run(cmd: list[str]) -> subprocess.CompletedProcess:
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode != 0:
-        lines = r.stderr.strip().splitlines() or [f"exit status {r.returncode}"]
-        raise RuntimeError(f"{' '.join(cmd[:3])} ...: {lines[-1]}")
-    return r
-
-
-def count_designs(runner: str, sweep_args: list[str]) -> tuple[int, int]:
-    """(designs, designs per level of the outermost grid variable) of the
-    sweep arguments (in a worker)."""
-    r = _run([runner, "sweep", *sweep_args, "--list"])
-    m = re.search(r"in blocks of (\d+)", r.stderr)
-    return len(r.stdout.splitlines()) - 1, int(m.group(1)) if m else 1
+# Dask settings for the cluster this script starts: the workers' statistical
+# profiler (a stack sample every 10 ms), the event-loop health tick (every
+# 20 ms) and the memory and system monitors wake every process tens of times
+# a second; an idle 2-worker LocalCluster takes 11-13 % of a core with the
+# defaults and about 2 % with these (scripts/perf/sweep_benchmark.py prints
+# it). None of them changes what a task computes.
+QUIET = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.nanny.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+}
 
 
-def run_chunk(runner: str, sweep_args: list[str], start: int, end: int, threads: int = 1) -> str:
-    """One task: designs start..end by our runner, in the worker; its CSV."""
-    return _run([runner, "sweep", *sweep_args, "--range", f"{start}:{end}", "--threads", str(threads)]).stdout
+@contextlib.contextmanager
+def local_cluster(workers: int = 2):
+    """A client of a new LocalCluster of `workers` single-threaded worker
+    processes with the QUIET settings, its workers up."""
+    import dask
+    from dask.distributed import Client, LocalCluster
+
+    with dask.config.set(QUIET), \
+            LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        client.wait_for_workers(workers)
+        yield client
+
+
+class Server:
+    """A runner process in `--serve` mode (tools/src/runner/sweep/serve.rs):
+    it loads the system once and answers each range of designs with their
+    CSV rows."""
+
+    def __init__(self, runner: str, sweep_args: list[str]):
+        self.cmd = [runner, "sweep", *sweep_args, "--serve"]
+        self.stderr = tempfile.TemporaryFile()
+        self.proc = subprocess.Popen(self.cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                     stderr=self.stderr)
+        first = self.proc.stdout.readline().decode()
+        m = re.fullmatch(r"designs=(\d+) block=(\d+)\n", first)
+        if not m:
+            raise self.failure()
+        self.designs, self.block = int(m.group(1)), int(m.group(2))
+        self.header = self._answer()
+
+    def _answer(self) -> str:
+        """The lines up to the empty one that ends an answer."""
+        lines = []
+        while True:
+            line = self.proc.stdout.readline()
+            if not line:
+                raise self.failure()
+            if line == b"\n":
+                return b"".join(lines).decode()
+            lines.append(line)
+
+    def rows(self, start: int, end: int) -> str:
+        """The CSV rows of designs start..end."""
+        try:
+            self.proc.stdin.write(f"{start}:{end}\n".encode())
+            self.proc.stdin.flush()
+        except BrokenPipeError:
+            raise self.failure() from None
+        return self._answer()
+
+    def failure(self) -> RuntimeError:
+        self.close()
+        self.stderr.seek(0)
+        lines = self.stderr.read().decode(errors="replace").strip().splitlines()
+        last = lines[-1] if lines else f"exit status {self.proc.returncode}"
+        return RuntimeError(f"{' '.join(self.cmd[:3])} ... --serve: {last}")
+
+    def close(self) -> None:
+        with contextlib.suppress(OSError):
+            self.proc.stdin.close()
+        try:
+            self.proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
+
+
+_LOCAL_SERVERS: dict = {}
+
+
+def server(runner: str, sweep_args: list[str]) -> Server:
+    """This thread's runner process for the sweep, started on first use.
+    Kept on the Dask worker object (module globals of a function sent by
+    value are not shared between tasks); a thread keeps one, for the last
+    sweep it ran."""
+    try:
+        from dask.distributed import get_worker
+
+        store = get_worker().__dict__.setdefault("actuator_fmus_servers", {})
+    except (ImportError, ValueError):
+        store = _LOCAL_SERVERS
+    key = (runner, tuple(sweep_args))
+    mine = store.get(threading.get_ident())
+    if mine is None or mine[0] != key or mine[1].proc.poll() is not None:
+        if mine is not None:
+            mine[1].close()
+        mine = store[threading.get_ident()] = (key, Server(runner, sweep_args))
+    return mine[1]
+
+
+def describe(runner: str, sweep_args: list[str]) -> tuple[int, int, str]:
+    """(designs, designs per level of the outermost grid variable, header)
+    of the sweep, from this worker thread's runner process."""
+    s = server(runner, sweep_args)
+    return s.designs, s.block, s.header
+
+
+def run_chunk(runner: str, sweep_args: list[str], start: int, end: int) -> str:
+    """One task: the CSV rows of designs start..end, by this worker thread's
+    runner process."""
+    return server(runner, sweep_args).rows(start, end)
 
 
 def chunks(n: int, size: int) -> list[tuple[int, int]]:
@@ -68,8 +174,8 @@ def chunks(n: int, size: int) -> list[tuple[int, int]]:
 
 def guided_chunks(n: int, workers: int, block: int = 1) -> list[tuple[int, int]]:
     """Chunks of about half the remaining designs shared among the workers,
-    at least n / (16 workers), rounded up to whole blocks while larger."""
-    smallest = max(1, math.ceil(n / (16 * workers)))
+    at least n / (64 workers), rounded up to whole blocks while larger."""
+    smallest = max(1, math.ceil(n / (64 * workers)))
     out, a = [], 0
     while a < n:
         size = max(smallest, math.ceil((n - a) / (2 * workers)))
@@ -80,8 +186,7 @@ def guided_chunks(n: int, workers: int, block: int = 1) -> list[tuple[int, int]]
     return out
 
 
-def sweep(client, sweep_args: list[str], runner: str = RUNNER, chunk: int | None = None,
-          threads: int = 1) -> str:
+def sweep(client, sweep_args: list[str], runner: str = RUNNER, chunk: int | None = None) -> str:
     """The sweep's CSV text, computed on the cluster of `client`."""
     if __name__ != "__main__":
         # Imported (tests, the benchmark): send the task functions by value,
@@ -89,7 +194,7 @@ def sweep(client, sweep_args: list[str], runner: str = RUNNER, chunk: int | None
         import cloudpickle
 
         cloudpickle.register_pickle_by_value(sys.modules[__name__])
-    n, block = client.submit(count_designs, runner, sweep_args, pure=False).result()
+    n, block, header = client.submit(describe, runner, sweep_args, pure=False).result()
     if n == 0:
         raise RuntimeError("the sweep has no designs")
     if chunk is None:
@@ -97,10 +202,8 @@ def sweep(client, sweep_args: list[str], runner: str = RUNNER, chunk: int | None
         parts = guided_chunks(n, workers, block)
     else:
         parts = chunks(n, max(1, chunk))
-    futures = [client.submit(run_chunk, runner, sweep_args, a, b, threads, pure=False) for a, b in parts]
-    parts = client.gather(futures)
-    header, _, _ = parts[0].partition("\n")
-    return header + "\n" + "".join(p.partition("\n")[2] for p in parts)
+    futures = [client.submit(run_chunk, runner, sweep_args, a, b, pure=False) for a, b in parts]
+    return header + "".join(client.gather(futures))
 
 
 def absolute_system(sweep_args: list[str]) -> list[str]:
@@ -117,33 +220,22 @@ def main(argv=None) -> int:
     p.add_argument("--scheduler", help="address of a running Dask scheduler (default: a LocalCluster)")
     p.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (one thread each)")
     p.add_argument("--chunk", type=int, help="designs per task (default: guided, see above)")
-    p.add_argument("--task-threads", type=int, default=1, help="runner threads per task (--threads)")
     p.add_argument("--runner", default=RUNNER, help="the actuator-fmus binary as the workers see it")
     p.add_argument("--out", help="CSV file (default: standard output)")
     p.add_argument("sweep", nargs=argparse.REMAINDER, help="arguments of actuator-fmus sweep")
     a = p.parse_args(argv)
     if not a.sweep:
         p.error("give the sweep's arguments: SYSTEM.ssp --vary ... --metric ...")
-    if any(x in a.sweep for x in ("--range", "--threads", "--out", "--list")):
-        p.error("--range, --threads, --out and --list of the sweep are this script's to set")
-    from dask.distributed import Client, LocalCluster
+    if any(x in a.sweep for x in ("--range", "--threads", "--out", "--list", "--serve", "--fresh")):
+        p.error("--range, --threads, --out, --list, --serve and --fresh of the sweep are not for this script")
+    from dask.distributed import Client
 
     args = absolute_system(a.sweep)
-    cluster = None
-    if a.scheduler:
-        client = Client(a.scheduler)
-    else:
-        cluster = LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True, dashboard_address=None)
-        client = Client(cluster)
-    try:
+    with (Client(a.scheduler) if a.scheduler else local_cluster(a.workers)) as client:
         t0 = time.perf_counter()
-        text = sweep(client, args, a.runner, a.chunk, a.task_threads)
+        text = sweep(client, args, a.runner, a.chunk)
         wall = time.perf_counter() - t0
         workers = len(client.scheduler_info()["workers"])
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
     if a.out:
         Path(a.out).write_text(text)
     else:

@@ -11,20 +11,21 @@ passed to the other); and the CPU an idle cluster takes.
     .venv/bin/python scripts/perf/sweep_benchmark.py [--designs 1000] [--repeat 3]
 
 Each wall time is the best of --repeat rounds, each round running the three
-in turn, the Dask sweep on a cluster started for it (an idle cluster takes
-about a tenth of a core, which a 2-thread sweep beside it would lose). The
+in turn, the Dask sweep on a cluster started for it (dask_sweep.local_cluster,
+with its QUIET settings; an idle cluster takes CPU that a 2-thread sweep
+beside it would lose, so none is alive during the thread sweeps). The
 machine is shared: the load average is printed, and for the best rounds the
 CPU that other processes used meanwhile, in cores. Dask overhead per
 design = 2 x (Dask wall - 2-thread wall) / designs: the core time Dask adds
-to the same designs on the same two cores (tasks, transfers, one runner
-process per chunk loading the system, the cluster's own CPU), against the
+to the same designs on the same two cores (tasks, transfers, each worker's
+runner process loading the system and initialising its own FMU states,
+the cluster's own CPU), against the
 time of one design on one thread (1-thread wall / designs).
 """
 
 from __future__ import annotations
 
 import argparse
-import contextlib
 import math
 import re
 import subprocess
@@ -102,29 +103,18 @@ def thread_sweep(args: list[str], threads: int, *extra: str) -> tuple[float, dic
     return wall, {k: float(v) for k, v in m.groupdict().items()}, r.stdout, other
 
 
-@contextlib.contextmanager
-def new_cluster():
-    """A client of a new LocalCluster of 2 single-threaded worker processes, its workers up."""
-    from dask.distributed import Client, LocalCluster
-
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
-            Client(cluster) as client:
-        client.submit(lambda: 0).result()
-        yield client
-
-
 def dask_sweep_on_new_cluster(args: list[str]) -> tuple[float, float, str]:
     """(wall, cores other processes used, CSV) of the Dask sweep on a cluster started for it (its
     start not timed). The thread sweeps run while no cluster exists: an idle one takes CPU (see
     idle_cluster_cores) that the 2-thread sweep, using both cores, would lose."""
-    with new_cluster() as client:
+    with dask_sweep.local_cluster(2) as client:
         return timed(lambda: dask_sweep.sweep(client, args, RUNNER))
 
 
 def idle_cluster_cores(seconds: float = 5.0) -> float:
     """Cores an idle cluster uses: the scheduler's and client's heartbeats and ticks in this
     process, the nannies' and workers' in theirs."""
-    with new_cluster():
+    with dask_sweep.local_cluster(2):
         time.sleep(1)
         before = cpu_seconds()[1]
         time.sleep(seconds)
@@ -173,9 +163,9 @@ def main(argv=None) -> int:
         print(f"  Dask overhead per design: {overhead:.3f} ms = {overhead / per1 * 100:.1f} % of one design "
               f"({per1:.3f} ms on 1 thread; negative: Dask was the faster)")
         k = len(dask_sweep.guided_chunks(n, 2, n // int(args[2].rsplit(":", 1)[1])))
-        loading = (k + 1) * t1["loading"] / n
-        print(f"    of which loading the system in the {k} chunk processes and the list task: "
-              f"{k + 1} x {t1['loading']:.1f} ms = {loading:.3f} ms per design = {loading / per1 * 100:.1f} %")
+        loading = 2 * t1["loading"] / n
+        print(f"    {k} chunks; of which loading the system in the 2 workers' runner processes: "
+              f"2 x {t1['loading']:.1f} ms = {loading:.3f} ms per design = {loading / per1 * 100:.1f} %")
         print(f"  one design (1 thread, reused instances): reset {t1['reset']:.3f} ms, initialisation "
               f"{t1['init']:.3f} ms ({int(t1['inits'])} FMU initialisations, {int(t1['restored'])} restored), "
               f"steps {t1['steps']:.3f} ms, metrics {t1['metrics']:.3f} ms; loading {t1['loading']:.1f} ms "

@@ -3,7 +3,8 @@ two worker processes returns the thread sweep's CSV byte for byte: a grid
 on the hydraulic force loop with a design that fails (an FMU refusing its
 load mass), split into chunks of 2 so that every worker runs several tasks
 and the rows of different tasks are put back in order; and a Latin
-hypercube on the SEA loop through the script's command line."""
+hypercube on the SEA loop through the script's command line. Each worker
+thread runs its chunks in one runner process (`sweep --serve`)."""
 
 import subprocess
 import sys
@@ -39,14 +40,23 @@ def thread_sweep(runner, args):
 
 
 def test_dask_and_thread_sweeps_give_the_same_bytes(runner):
-    distributed = pytest.importorskip("dask.distributed")
+    pytest.importorskip("dask.distributed")
     import dask_sweep
 
     expected = thread_sweep(runner, GRID)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+    with dask_sweep.local_cluster(2) as client:
         got = dask_sweep.sweep(client, GRID, runner, chunk=2)
+        # One runner process per worker thread, whatever the number of chunks.
+        servers = client.run(lambda dask_worker: [s.proc.pid for _, s in
+                                                  getattr(dask_worker, "actuator_fmus_servers", {}).values()])
+        got_again = dask_sweep.sweep(client, GRID, runner, chunk=1)
+        servers_again = client.run(lambda dask_worker: [s.proc.pid for _, s in
+                                                        getattr(dask_worker, "actuator_fmus_servers", {}).values()])
     assert got == expected
+    assert got_again == expected
+    assert all(len(pids) <= 1 for pids in servers.values()) and sum(map(len, servers.values())) >= 1
+    # The same sweep again reuses the processes (their FMU states restored).
+    assert all(set(servers_again[w]) >= set(servers[w]) for w in servers)
     lines = got.splitlines()
     assert len(lines) == 1 + 2 * 3
     # The refused mass is an error row; the others have metrics.

@@ -109,7 +109,13 @@ fn a_latin_hypercube_uses_each_stratum_once_and_its_seed_reproduces_it() {
 /// damped gains of 1000 Hz diverge after about 0.15 s).
 fn mixed(extra: &[&str]) -> String {
     let ssp = dist("SeaImpedanceLoop.ssp");
-    let mut args = vec![
+    let mut args = mixed_args(&ssp);
+    args.extend_from_slice(extra);
+    ok(&args)
+}
+
+fn mixed_args(ssp: &std::path::Path) -> Vec<&str> {
+    vec![
         ssp.to_str().unwrap(),
         "--vary",
         "ctrl.natural_frequency=12,1000,16",
@@ -123,9 +129,7 @@ fn mixed(extra: &[&str]) -> String {
         "peak(ctrl.motor_current)",
         "--stop",
         "0.3",
-    ];
-    args.extend_from_slice(extra);
-    ok(&args)
+    ]
 }
 
 #[test]
@@ -181,6 +185,65 @@ fn threads_reuse_and_ranges_do_not_change_a_byte() {
     parts.push_str(second.split_once('\n').unwrap().1);
     assert_eq!(one, parts);
     assert_eq!(mixed(&["--range", "3:3"]).lines().count(), 1);
+}
+
+/// `--serve` with `requests` on standard input: (success, stdout, stderr).
+fn serve(requests: &str) -> (bool, String, String) {
+    use std::io::Write;
+    let ssp = dist("SeaImpedanceLoop.ssp");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_actuator-fmus"))
+        .arg("sweep")
+        .args(mixed_args(&ssp))
+        .arg("--serve")
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(requests.as_bytes())
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    let text = |b: Vec<u8>| String::from_utf8(b).unwrap();
+    (o.status.success(), text(o.stdout), text(o.stderr))
+}
+
+#[test]
+fn a_serving_process_answers_each_range_with_the_sweeps_rows() {
+    // What scripts/perf/dask_sweep.py relies on: the count and block, the
+    // header, then per request the rows of --range, each answer ended by an
+    // empty line; a range asked again (its FMU states now restored) gives
+    // the same rows.
+    let one = mixed(&["--threads", "1"]);
+    let (header, all) = one.split_once('\n').unwrap();
+    let lines: Vec<&str> = all.lines().collect();
+    let part = |a: usize, b: usize| {
+        lines[a..b]
+            .iter()
+            .map(|l| format!("{l}\n"))
+            .collect::<String>()
+    };
+    let (ok, out, err) = serve("0:4\n\n4:9\n2:3\n");
+    assert!(ok, "{err}");
+    let expected = format!(
+        "designs=9 block=3\n{header}\n\n{}\n{}\n{}\n",
+        part(0, 4),
+        part(4, 9),
+        part(2, 3)
+    );
+    assert_eq!(out, expected);
+    assert!(err.contains("serve: 10 designs"), "{err}");
+    // A range outside the list stops the process with a one-line error.
+    let (ok, out, err) = serve("0:1\n5:99\n");
+    assert!(!ok);
+    assert_eq!(out.matches("\n\n").count(), 2, "{out}");
+    assert!(
+        err.contains("--range 5:99: needs 0 <= START <= END <= 9"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -39,6 +39,8 @@ use super::system::{self, System};
 use super::values::Value;
 use super::{fmu_log, SimArgs};
 
+mod serve;
+
 #[derive(clap::Args, Debug, Clone)]
 pub struct SweepArgs {
     /// A system (SYSTEM.ssp) or a single FMU (FMU.fmu).
@@ -78,6 +80,14 @@ pub struct SweepArgs {
     /// CSV output (standard output when not given).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Load the system once, then answer each START:END line read on
+    /// standard input with those designs' CSV rows and an empty line, on
+    /// one thread, until standard input ends; first print
+    /// `designs=N block=B` and the header, each on a line, and an empty
+    /// line (scripts/perf/dask_sweep.py keeps one such process per Dask
+    /// worker thread).
+    #[arg(long, conflicts_with_all = ["range", "list", "out", "threads", "fresh"])]
+    pub serve: bool,
 }
 
 /// Everything a worker needs besides its own loaded system.
@@ -610,94 +620,18 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         inputs.check_covers(plan.start, plan.stop)?;
     }
     let designs = designs::build(&sys, &args.vary, args.samples, args.seed)?;
+    if args.serve {
+        return serve::serve(args, sys, inputs, plan, designs, started, loading);
+    }
     let range = match &args.range {
         Some(text) => designs::parse_range(text, designs.rows.len())?,
         None => 0..designs.rows.len(),
     };
     if args.list {
-        let mut csv = csv::Writer::from_writer(open_output(&args.out)?);
-        let mut header = vec!["design".to_string()];
-        header.extend(designs.columns.iter().map(|c| c.path.clone()));
-        csv.write_record(&header)?;
-        for d in range.clone() {
-            let mut row = vec![d.to_string()];
-            row.extend(
-                designs
-                    .columns
-                    .iter()
-                    .zip(&designs.rows[d])
-                    .map(|(c, v)| designs::value_text(&c.var, v)),
-            );
-            csv.write_record(&row)?;
-        }
-        csv.flush()?;
-        // For splitting the list (scripts/perf/dask_sweep.py reads this).
-        eprintln!(
-            "list: {} designs ({}), in blocks of {} that share the outermost value",
-            range.len(),
-            designs.description,
-            designs.block
-        );
-        return Ok(());
+        return list(args, &designs, range);
     }
-    if args.metrics.is_empty() {
-        bail!("no metrics: give at least one --metric, e.g. --metric 'overshoot(plant.force,reference.signal)'");
-    }
-    let metrics: Vec<MetricSpec> = args
-        .metrics
-        .iter()
-        .map(|m| metrics::parse(m))
-        .collect::<Result<_>>()?;
-    let mut names = HashSet::new();
-    for m in &metrics {
-        if !names.insert(m.name.as_str())
-            || designs.columns.iter().any(|c| c.path == m.name)
-            || m.name == "design"
-            || m.name == "error"
-        {
-            bail!(
-                "--metric: column {:?} is used twice; name it: NAME=KIND(...)",
-                m.name
-            );
-        }
-    }
-    let mut signals: Vec<String> = Vec::new();
-    let mut index_of = |s: &str| {
-        let s = s.trim().to_string();
-        match signals.iter().position(|x| *x == s) {
-            Some(i) => i,
-            None => {
-                signals.push(s);
-                signals.len() - 1
-            }
-        }
-    };
-    let metric_signals: Vec<(usize, Option<usize>)> = metrics
-        .iter()
-        .map(|m| {
-            (
-                index_of(&m.signal),
-                m.reference.as_deref().map(&mut index_of),
-            )
-        })
-        .collect();
-    let at_start = inputs
-        .as_ref()
-        .map(|i| i.at(plan.start))
-        .unwrap_or_default();
-    let (reuse, todo) = plan_reuse(&sys, &designs, range.clone(), &at_start, args.fresh);
+    let (job, todo) = job(args, &sys, plan, designs, range, &inputs)?;
     let shared = SharedStates::new(todo, sys.slaves.len());
-    let job = Job {
-        plan,
-        designs,
-        range,
-        metrics,
-        signals,
-        metric_signals,
-        at_start,
-        reuse,
-        fresh: args.fresh,
-    };
     let total = job.range.len();
     let threads = args
         .threads
@@ -708,12 +642,8 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         })
         .clamp(1, total.max(1));
 
-    let mut header = vec!["design".to_string()];
-    header.extend(job.designs.columns.iter().map(|c| c.path.clone()));
-    header.extend(job.metrics.iter().map(|m| m.name.clone()));
-    header.push("error".into());
     let mut csv = csv::Writer::from_writer(open_output(&args.out)?);
-    csv.write_record(&header)?;
+    csv.write_record(header(&job))?;
     let output = Mutex::new(Output {
         csv,
         pending: BTreeMap::new(),
@@ -814,23 +744,42 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     }
     let mut out = output.into_inner().unwrap_or_else(|e| e.into_inner());
     out.csv.flush()?;
+    let part = if total == job.designs.rows.len() {
+        String::new()
+    } else {
+        format!(", designs {}..{}", job.range.start, job.range.end)
+    };
+    report(
+        args, &job, "sweep", total, &part, threads, started, out.failed, &timing,
+    );
+    Ok(())
+}
+
+/// The sweep's timing line on standard error (scripts/perf/sweep_benchmark.py
+/// reads it).
+#[allow(clippy::too_many_arguments)]
+fn report(
+    args: &SweepArgs,
+    job: &Job,
+    what: &str,
+    total: usize,
+    part: &str,
+    threads: usize,
+    started: Instant,
+    failed: usize,
+    timing: &Timing,
+) {
     let wall = started.elapsed().as_secs_f64();
     let ms = |d: Duration| d.as_secs_f64() * 1e3;
     let per = |d: Duration| ms(d) / total.max(1) as f64;
     eprintln!(
-        "sweep: {total} designs ({}{}) of {} on {threads} thread(s) in {wall:.3} s = {:.1} designs/s; {} failed; \
+        "{what}: {total} designs ({}{part}) of {} on {threads} thread(s) in {wall:.3} s = {:.1} designs/s; {failed} failed; \
          per design: reset {:.3} ms, initialisation {:.3} ms ({} FMU initialisations, {} restored from saved states, \
          {} saved states passed between threads), \
          steps {:.3} ms, metrics {:.3} ms; loading {:.1} ms per thread",
         job.designs.description,
-        if total == job.designs.rows.len() {
-            String::new()
-        } else {
-            format!(", designs {}..{}", job.range.start, job.range.end)
-        },
         args.file.display(),
         total as f64 / wall,
-        out.failed,
         per(timing.resetting),
         per(timing.initialisation),
         timing.initialised,
@@ -840,5 +789,113 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         per(timing.metrics),
         ms(timing.loading) / threads as f64,
     );
+}
+
+/// The CSV header: design, the varied variables, the metrics, error.
+fn header(job: &Job) -> Vec<String> {
+    let mut header = vec!["design".to_string()];
+    header.extend(job.designs.columns.iter().map(|c| c.path.clone()));
+    header.extend(job.metrics.iter().map(|m| m.name.clone()));
+    header.push("error".into());
+    header
+}
+
+/// `--list`: the design list of `range` (design index and varied values).
+fn list(args: &SweepArgs, designs: &Designs, range: std::ops::Range<usize>) -> Result<()> {
+    let mut csv = csv::Writer::from_writer(open_output(&args.out)?);
+    let mut header = vec!["design".to_string()];
+    header.extend(designs.columns.iter().map(|c| c.path.clone()));
+    csv.write_record(&header)?;
+    for d in range.clone() {
+        let mut row = vec![d.to_string()];
+        row.extend(
+            designs
+                .columns
+                .iter()
+                .zip(&designs.rows[d])
+                .map(|(c, v)| designs::value_text(&c.var, v)),
+        );
+        csv.write_record(&row)?;
+    }
+    csv.flush()?;
+    // For splitting the list (scripts/perf/dask_sweep.py reads this).
+    eprintln!(
+        "list: {} designs ({}), in blocks of {} that share the outermost value",
+        range.len(),
+        designs.description,
+        designs.block
+    );
     Ok(())
+}
+
+/// The job of the designs `range`: the metrics and the signals they read,
+/// how each slave's initialised states are reused, and the initialisations
+/// that designs share (`SharedStates::todo`).
+#[allow(clippy::type_complexity)]
+fn job(
+    args: &SweepArgs,
+    sys: &System,
+    plan: Plan,
+    designs: Designs,
+    range: std::ops::Range<usize>,
+    inputs: &Option<Inputs>,
+) -> Result<(Job, Vec<(usize, usize, Key)>)> {
+    if args.metrics.is_empty() {
+        bail!("no metrics: give at least one --metric, e.g. --metric 'overshoot(plant.force,reference.signal)'");
+    }
+    let metrics: Vec<MetricSpec> = args
+        .metrics
+        .iter()
+        .map(|m| metrics::parse(m))
+        .collect::<Result<_>>()?;
+    let mut names = HashSet::new();
+    for m in &metrics {
+        if !names.insert(m.name.as_str())
+            || designs.columns.iter().any(|c| c.path == m.name)
+            || m.name == "design"
+            || m.name == "error"
+        {
+            bail!(
+                "--metric: column {:?} is used twice; name it: NAME=KIND(...)",
+                m.name
+            );
+        }
+    }
+    let mut signals: Vec<String> = Vec::new();
+    let mut index_of = |s: &str| {
+        let s = s.trim().to_string();
+        match signals.iter().position(|x| *x == s) {
+            Some(i) => i,
+            None => {
+                signals.push(s);
+                signals.len() - 1
+            }
+        }
+    };
+    let metric_signals: Vec<(usize, Option<usize>)> = metrics
+        .iter()
+        .map(|m| {
+            (
+                index_of(&m.signal),
+                m.reference.as_deref().map(&mut index_of),
+            )
+        })
+        .collect();
+    let at_start = inputs
+        .as_ref()
+        .map(|i| i.at(plan.start))
+        .unwrap_or_default();
+    let (reuse, todo) = plan_reuse(sys, &designs, range.clone(), &at_start, args.fresh);
+    let job = Job {
+        plan,
+        designs,
+        range,
+        metrics,
+        signals,
+        metric_signals,
+        at_start,
+        reuse,
+        fresh: args.fresh,
+    };
+    Ok((job, todo))
 }
