@@ -154,6 +154,17 @@ def server(runner: str, sweep_args: list[str]) -> Server:
     return mine[1]
 
 
+def close_servers(dask_worker) -> list[str]:
+    """Stop this worker's runner processes (`client.run(close_servers)`);
+    their timing lines (where the designs' time went in each)."""
+    lines = []
+    for _, s in dask_worker.__dict__.pop("actuator_fmus_servers", {}).values():
+        s.close()
+        s.stderr.seek(0)
+        lines += [x for x in s.stderr.read().decode(errors="replace").splitlines() if x.startswith("serve: ")]
+    return lines
+
+
 def describe(runner: str, sweep_args: list[str]) -> tuple[int, int, str]:
     """(designs, designs per level of the outermost grid variable, header)
     of the sweep, from this worker thread's runner process."""

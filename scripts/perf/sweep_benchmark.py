@@ -59,7 +59,7 @@ def loops(n: int) -> dict[str, list[str]]:
 
 
 TIMING = re.compile(
-    r"sweep: (?P<n>\d+) designs .* in (?P<wall>[\d.]+) s = [\d.]+ designs/s; (?P<failed>\d+) failed; "
+    r"(?:sweep|serve): (?P<n>\d+) designs .* in (?P<wall>[\d.]+) s = [\d.]+ designs/s; (?P<failed>\d+) failed; "
     r"per design: reset (?P<reset>[\d.]+) ms, initialisation (?P<init>[\d.]+) ms \((?P<inits>\d+) FMU "
     r"initialisations, (?P<restored>\d+) restored from saved states, (?P<passed>\d+) saved states passed "
     r"between threads\), steps (?P<steps>[\d.]+) ms, "
@@ -103,12 +103,22 @@ def thread_sweep(args: list[str], threads: int, *extra: str) -> tuple[float, dic
     return wall, {k: float(v) for k, v in m.groupdict().items()}, r.stdout, other
 
 
-def dask_sweep_on_new_cluster(args: list[str]) -> tuple[float, float, str]:
-    """(wall, cores other processes used, CSV) of the Dask sweep on a cluster started for it (its
-    start not timed). The thread sweeps run while no cluster exists: an idle one takes CPU (see
-    idle_cluster_cores) that the 2-thread sweep, using both cores, would lose."""
+def dask_sweep_on_new_cluster(args: list[str]) -> tuple[float, float, str, dict]:
+    """(wall, cores other processes used, CSV, the workers' runner processes' timing lines
+    summed) of the Dask sweep on a cluster started for it (its start not timed). The thread
+    sweeps run while no cluster exists: an idle one takes CPU (see idle_cluster_cores) that the
+    2-thread sweep, using both cores, would lose."""
     with dask_sweep.local_cluster(2) as client:
-        return timed(lambda: dask_sweep.sweep(client, args, RUNNER))
+        wall, other, text = timed(lambda: dask_sweep.sweep(client, args, RUNNER))
+        lines = [x for w in client.run(dask_sweep.close_servers).values() for x in w]
+    parts = [{k: float(v) for k, v in TIMING.search(x).groupdict().items()} for x in lines]
+    total = {k: sum(p[k] * (p["n"] if k in PER_DESIGN else 1) for p in parts) for k in parts[0]}
+    for k in PER_DESIGN:
+        total[k] /= total["n"]
+    return wall, other, text, total
+
+
+PER_DESIGN = ("reset", "init", "steps", "metrics")
 
 
 def idle_cluster_cores(seconds: float = 5.0) -> float:
@@ -140,7 +150,7 @@ def main(argv=None) -> int:
             dask.append(dask_sweep_on_new_cluster(args))
         w1, t1, csv1, o1 = min(one, key=lambda r: r[0])
         w2, t2, csv2, o2 = min(two, key=lambda r: r[0])
-        wd, od, text = min(dask, key=lambda r: r[0])
+        wd, od, text, td = min(dask, key=lambda r: r[0])
         n = int(t1["n"])
         assert csv1 == csv2 == text, f"{name}: the sweeps' CSVs differ"
         # Fresh instances for every design, on a tenth of the designs.
@@ -163,9 +173,12 @@ def main(argv=None) -> int:
         print(f"  Dask overhead per design: {overhead:.3f} ms = {overhead / per1 * 100:.1f} % of one design "
               f"({per1:.3f} ms on 1 thread; negative: Dask was the faster)")
         k = len(dask_sweep.guided_chunks(n, 2, n // int(args[2].rsplit(":", 1)[1])))
-        loading = 2 * t1["loading"] / n
-        print(f"    {k} chunks; of which loading the system in the 2 workers' runner processes: "
-              f"2 x {t1['loading']:.1f} ms = {loading:.3f} ms per design = {loading / per1 * 100:.1f} %")
+        extra = td["init"] - t1["init"]
+        print(f"    {k} chunks; the workers' runner processes, summed over both: loading {td['loading']:.1f} ms "
+              f"= {td['loading'] / n:.3f} ms per design ({td['loading'] / n / per1 * 100:.1f} %), "
+              f"initialisation {td['init']:.3f} ms per design ({int(td['inits'])} FMU initialisations; 1 thread: "
+              f"{int(t1['inits'])}, {t1['init']:.3f} ms: {extra / per1 * 100:+.1f} %), steps {td['steps']:.3f} ms "
+              f"(1 thread: {t1['steps']:.3f} ms)")
         print(f"  one design (1 thread, reused instances): reset {t1['reset']:.3f} ms, initialisation "
               f"{t1['init']:.3f} ms ({int(t1['inits'])} FMU initialisations, {int(t1['restored'])} restored), "
               f"steps {t1['steps']:.3f} ms, metrics {t1['metrics']:.3f} ms; loading {t1['loading']:.1f} ms "

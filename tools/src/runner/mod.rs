@@ -9,7 +9,8 @@
 //! * `inputs`: `--input FILE.csv`, inputs driven from a time series
 //! * `master`: the Jacobi / Gauss–Seidel loop, recording, progress
 //! * `sweep`, `designs`, `metrics`: design studies (grids, Latin
-//!   hypercubes), metrics of the recorded signals, one CSV row per design
+//!   hypercubes), metrics of the recorded signals, one CSV row per design;
+//!   `sweep::serve`, a process answering ranges of designs (Dask workers)
 //! * `fmu_log`: what the FMUs log, attached to the error of a failed call
 
 mod args;
