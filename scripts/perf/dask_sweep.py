@@ -197,8 +197,12 @@ def guided_chunks(n: int, workers: int, block: int = 1) -> list[tuple[int, int]]
     return out
 
 
-def sweep(client, sweep_args: list[str], runner: str = RUNNER, chunk: int | None = None) -> str:
-    """The sweep's CSV text, computed on the cluster of `client`."""
+def sweep(client, sweep_args: list[str], runner: str = RUNNER, chunk: int | None = None,
+          keep_servers: bool = False) -> str:
+    """The sweep's CSV text, computed on the cluster of `client`. The
+    workers' runner processes are stopped at the end unless `keep_servers`
+    (then `client.run(close_servers)` stops them, or the next sweep with
+    other arguments)."""
     if __name__ != "__main__":
         # Imported (tests, the benchmark): send the task functions by value,
         # so that workers elsewhere need not import this file.
@@ -214,7 +218,11 @@ def sweep(client, sweep_args: list[str], runner: str = RUNNER, chunk: int | None
     else:
         parts = chunks(n, max(1, chunk))
     futures = [client.submit(run_chunk, runner, sweep_args, a, b, pure=False) for a, b in parts]
-    return header + "".join(client.gather(futures))
+    try:
+        return header + "".join(client.gather(futures))
+    finally:
+        if not keep_servers:
+            client.run(close_servers)
 
 
 def absolute_system(sweep_args: list[str]) -> list[str]:

@@ -109,7 +109,7 @@ def dask_sweep_on_new_cluster(args: list[str]) -> tuple[float, float, str, dict]
     sweeps run while no cluster exists: an idle one takes CPU (see idle_cluster_cores) that the
     2-thread sweep, using both cores, would lose."""
     with dask_sweep.local_cluster(2) as client:
-        wall, other, text = timed(lambda: dask_sweep.sweep(client, args, RUNNER))
+        wall, other, text = timed(lambda: dask_sweep.sweep(client, args, RUNNER, keep_servers=True))
         lines = [x for w in client.run(dask_sweep.close_servers).values() for x in w]
     parts = [{k: float(v) for k, v in TIMING.search(x).groupdict().items()} for x in lines]
     total = {k: sum(p[k] * (p["n"] if k in PER_DESIGN else 1) for p in parts) for k in parts[0]}

@@ -45,18 +45,22 @@ def test_dask_and_thread_sweeps_give_the_same_bytes(runner):
 
     expected = thread_sweep(runner, GRID)
     with dask_sweep.local_cluster(2) as client:
-        got = dask_sweep.sweep(client, GRID, runner, chunk=2)
+        got = dask_sweep.sweep(client, GRID, runner, chunk=2, keep_servers=True)
         # One runner process per worker thread, whatever the number of chunks.
         servers = client.run(lambda dask_worker: [s.proc.pid for _, s in
                                                   getattr(dask_worker, "actuator_fmus_servers", {}).values()])
-        got_again = dask_sweep.sweep(client, GRID, runner, chunk=1)
+        got_again = dask_sweep.sweep(client, GRID, runner, chunk=1, keep_servers=True)
         servers_again = client.run(lambda dask_worker: [s.proc.pid for _, s in
                                                         getattr(dask_worker, "actuator_fmus_servers", {}).values()])
+        assert dask_sweep.sweep(client, GRID, runner) == expected
+        left = client.run(lambda dask_worker: list(getattr(dask_worker, "actuator_fmus_servers", {})))
     assert got == expected
     assert got_again == expected
     assert all(len(pids) <= 1 for pids in servers.values()) and sum(map(len, servers.values())) >= 1
     # The same sweep again reuses the processes (their FMU states restored).
     assert all(set(servers_again[w]) >= set(servers[w]) for w in servers)
+    # Without keep_servers they are stopped at the end.
+    assert all(not pids for pids in left.values())
     lines = got.splitlines()
     assert len(lines) == 1 + 2 * 3
     # The refused mass is an error row; the others have metrics.
@@ -74,3 +78,22 @@ def test_the_script_writes_the_thread_sweeps_csv(runner, tmp_path):
     assert r.returncode == 0, r.stderr[-2000:]
     assert out.read_bytes().decode() == thread_sweep(runner, LHS)
     assert "dask sweep: 7 designs on 2 worker(s)" in r.stderr
+
+
+def test_a_runner_process_that_died_is_replaced_and_errors_name_the_cause(runner):
+    # Outside a Dask worker (here) the processes are kept per thread too.
+    import dask_sweep
+
+    rows = thread_sweep(runner, GRID).splitlines(keepends=True)
+    first = dask_sweep.run_chunk(runner, GRID, 1, 4)
+    assert first == "".join(rows[2:5])
+    proc = dask_sweep.server(runner, GRID).proc
+    proc.kill()
+    proc.wait()
+    assert dask_sweep.run_chunk(runner, GRID, 1, 4) == first
+    assert dask_sweep.server(runner, GRID).proc.pid != proc.pid
+    bad = [GRID[0], "--vary", "plant.nosuch=1,2", "--metric", "final(plant.force)"]
+    with pytest.raises(RuntimeError, match='plant .HydraulicActuator. has no variable "nosuch"'):
+        dask_sweep.describe(runner, bad)
+    for _, s in dask_sweep._LOCAL_SERVERS.values():
+        s.close()
