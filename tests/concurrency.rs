@@ -165,12 +165,15 @@ fn cycle<M: FmuModel>(n: usize) {
 #[test]
 fn ten_thousand_instantiate_free_cycles_do_not_grow_memory() {
     fn check<M: FmuModel>() {
-        // Warm up the allocator; the auto-tuning controllers initialise in
-        // ~10 ms, so they run as many cycles as fit in about 3 s (>= 200).
-        let start = std::time::Instant::now();
+        // Warm up the allocator. A fixed count, not one fitted to the
+        // machine's speed: the auto-tuning controllers initialise in 10-20
+        // ms, so they run 300 cycles, the others 10,000.
         cycle::<M>(50);
-        let per_cycle = start.elapsed().as_secs_f64() / 50.0;
-        let n = ((3.0 / per_cycle) as usize).clamp(200, 10_000);
+        let n = if M::variables().iter().any(|v| v.name == "auto_tune") {
+            300
+        } else {
+            10_000
+        };
         let before = resident_kib();
         cycle::<M>(n);
         let grown = resident_kib().saturating_sub(before);
