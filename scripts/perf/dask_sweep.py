@@ -4,7 +4,7 @@ Each Dask worker thread keeps one runner process for the sweep,
 `actuator-fmus sweep ... --serve`: it loads the system once and runs every
 chunk of designs it is sent on the same FMU instances, keeping the FMUs'
 initialised states from chunk to chunk (a process per chunk paid the
-loading, 15-30 ms, and the chunk's initialisations every time). The first
+loading, 10-30 ms, and the chunk's initialisations every time). The first
 task starts one and reads the number of designs and the header from it;
 the client splits the designs into contiguous chunks (guided: each about
 half the remaining designs shared among the workers, so that the last
@@ -53,7 +53,7 @@ RUNNER = os.environ.get("ACTUATOR_FMUS", str(ROOT / "target" / "release" / "actu
 # 20 ms) and the memory and system monitors wake every process tens of times
 # a second; an idle 2-worker LocalCluster takes 11-13 % of a core with the
 # defaults and about 2 % with these (scripts/perf/sweep_benchmark.py prints
-# it). None of them changes what a task computes.
+# both). None of them changes what a task computes.
 QUIET = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "1s",
@@ -64,13 +64,13 @@ QUIET = {
 
 
 @contextlib.contextmanager
-def local_cluster(workers: int = 2):
+def local_cluster(workers: int = 2, settings: dict = QUIET):
     """A client of a new LocalCluster of `workers` single-threaded worker
-    processes with the QUIET settings, its workers up."""
+    processes with these Dask settings, its workers up."""
     import dask
     from dask.distributed import Client, LocalCluster
 
-    with dask.config.set(QUIET), \
+    with dask.config.set(settings), \
             LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             Client(cluster) as client:
         client.wait_for_workers(workers)

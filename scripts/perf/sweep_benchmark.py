@@ -121,10 +121,10 @@ def dask_sweep_on_new_cluster(args: list[str]) -> tuple[float, float, str, dict]
 PER_DESIGN = ("reset", "init", "steps", "metrics")
 
 
-def idle_cluster_cores(seconds: float = 5.0) -> float:
-    """Cores an idle cluster uses: the scheduler's and client's heartbeats and ticks in this
-    process, the nannies' and workers' in theirs."""
-    with dask_sweep.local_cluster(2):
+def idle_cluster_cores(settings: dict, seconds: float = 5.0) -> float:
+    """Cores an idle cluster with these Dask settings uses: the scheduler's and client's
+    heartbeats and ticks in this process, the nannies' and workers' in theirs."""
+    with dask_sweep.local_cluster(2, settings):
         time.sleep(1)
         before = cpu_seconds()[1]
         time.sleep(seconds)
@@ -191,7 +191,8 @@ def main(argv=None) -> int:
         print(f"  first {m} designs, fresh instances: {wf / m * 1e3:.2f} ms per design (initialisation "
               f"{tf['init']:.3f} ms); reused: {wr / m * 1e3:.2f} ms (initialisation {tr['init']:.3f} ms) "
               f"= {wf / wr:.2f} x faster")
-    print(f"\nan idle 2-worker LocalCluster uses {idle_cluster_cores() * 100:.1f} % of a core")
+    print(f"\nan idle 2-worker LocalCluster uses {idle_cluster_cores(dask_sweep.QUIET) * 100:.1f} % of a core "
+          f"(with Dask's default settings: {idle_cluster_cores({}) * 100:.1f} %)")
     print(f"load average at the end: {load()}")
     return 0
 

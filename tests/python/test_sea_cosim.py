@@ -30,16 +30,17 @@ def step(ctrl_params=None, t_end=0.5, h=H):
     return r, gains, pm
 
 
-def linear_step(gains, t, fqd=50.0, ftd=100.0, delays=(0.5e-3, 0.5e-3, 0.5e-3), extra_delay=0.0):
-    """q_j for a q_des step: the documented plant equations in state space and the
+def linear_loop(gains, fqd=50.0, ftd=100.0, delays=(0.5e-3, 0.5e-3, 0.5e-3), extra_delay=0.0):
+    """q_j from q_des and tau_ext: the documented plant equations in state space and the
     Fig. 3 controller in continuous time, wired with python-control; delays
     as Pade approximants (order 4, or 2 for the sampling delay)."""
     K_q, B_q, K_t, B_t = gains
     I_m, b_m, k, I_j, b_j, beta = (SEA[n] for n in ("I_m", "b_m", "k", "I_j", "b_j", "beta"))
-    # x = [q_m, w_m, q_j, w_j]; I_m w_m' = beta i - b_m w_m - k (q_m - q_j); I_j w_j' = k (q_m - q_j) - b_j w_j.
+    # x = [q_m, w_m, q_j, w_j]; I_m w_m' = beta i - b_m w_m - k (q_m - q_j);
+    # I_j w_j' = k (q_m - q_j) - b_j w_j + tau_ext (S(2) plus the external torque).
     A = [[0, 1, 0, 0], [-k / I_m, -b_m / I_m, k / I_m, 0], [0, 0, 0, 1], [k / I_j, 0, -k / I_j, -b_j / I_j]]
-    plant = control.ss(A, [[0], [beta / I_m], [0], [0]], [[k, 0, -k, 0], [0, 0, 1, 0]], [[0], [0]],
-                       inputs=["i"], outputs=["tau_k", "q_j"], name="plant")
+    plant = control.ss(A, [[0, 0], [beta / I_m, 0], [0, 0], [0, 1 / I_j]], [[k, 0, -k, 0], [0, 0, 1, 0]],
+                       np.zeros((2, 2)), inputs=["i", "tau_ext"], outputs=["tau_k", "q_j"], name="plant")
 
     def delay(T, u, y, order=4):
         sys = control.tf(*control.pade(T, order)) if T > 0 else control.tf([1], [1])
@@ -66,7 +67,12 @@ def linear_step(gains, t, fqd=50.0, ftd=100.0, delays=(0.5e-3, 0.5e-3, 0.5e-3), 
         control.ss([], [], [], [[1 / beta, K_t, B_t]], inputs=["tau_des", "e", "edot"], outputs=["i_cmd"],
                    name="torque_pd"),
     ]
-    cl = control.interconnect(parts, inputs=["q_des"], outputs=["q_j"])
+    return control.interconnect(parts, inputs=["q_des", "tau_ext"], outputs=["q_j"])
+
+
+def linear_step(gains, t, fqd=50.0, ftd=100.0, delays=(0.5e-3, 0.5e-3, 0.5e-3), extra_delay=0.0):
+    """q_j for a q_des step, from linear_loop."""
+    cl = linear_loop(gains, fqd, ftd, delays, extra_delay)[0, 0]
     _, y = control.forced_response(cl, T=t, U=np.where(t >= T_STEP, AMP, 0.0))
     return np.asarray(y).ravel()
 
@@ -147,14 +153,19 @@ def test_damping_delay_costs_more_phase_margin_than_stiffness_delay():
 
 
 def test_e8_ball_drop_recovers_within_about_0_3_s():
+    """The co-simulated deviation against linear_loop driven by the same torque
+    pulse on tau_ext, and the recovery of the paper's Fig. 10."""
     # A 0.2 kg ball falling 20 cm onto the arm 0.3 m from the joint, fully
     # inelastic, transfers its momentum over 10 ms.
     m, h_drop, arm, contact = 0.2, 0.20, 0.3, 0.01
     impulse = m * np.sqrt(2 * 9.81 * h_drop) * arm  # N.m.s
     t0 = 0.05
+    pulse = lambda t: np.where((t0 <= t) & (t < t0 + contact), -impulse / contact, 0.0)  # noqa: E731
     loop = sea_loop(str(DIST), {"natural_frequency": 14.0})
-    loop.drive.append(lambda t: [("plant", "external_torque", -impulse / contact if t0 <= t < t0 + contact else 0.0)])
+    loop.drive.append(lambda t: [("plant", "external_torque", float(pulse(t)))])
     try:
+        gains = [loop.slaves["ctrl"].get(n) for n in
+                 ("stiffness_gain_used", "damping_gain_used", "torque_gain_used", "torque_derivative_gain_used")]
         r = loop.run(0.6, H, [("plant", "joint_angle"), ("plant", "spring_torque"), ("ctrl", "torque_command")])
     finally:
         loop.free()
@@ -165,6 +176,20 @@ def test_e8_ball_drop_recovers_within_about_0_3_s():
           f"largest deviation 0.3 s after impact {after.max():.3f} deg")
     assert peak > 0.1
     assert after.max() < 0.1 * peak
+    # The master holds external_torque over each step, so tau_ext enters the linear loop through a ZOH at H;
+    # the controller's sampling is the 1.5 H of test_cosimulated_step_agrees_with_linear_s14.
+    t = r["time"]
+    cl = control.c2d(control.ss(linear_loop(gains, extra_delay=1.5 * H)[0, 1]), H, "zoh")
+    _, q_lin = control.forced_response(cl, T=t, U=pulse(t))
+    q_lin = np.degrees(np.asarray(q_lin).ravel())
+    i_sim, i_lin = np.argmax(np.abs(q)), np.argmax(np.abs(q_lin))
+    err = np.max(np.abs(q - q_lin)) / abs(q_lin[i_lin])
+    print(f"E8: linear deviation {q_lin[i_lin]:.4f} deg at {t[i_lin] * 1e3:.1f} ms (co-sim {q[i_sim]:.4f} deg at "
+          f"{t[i_sim] * 1e3:.1f} ms); max |co-sim - linear| = {err:.1e} of the peak")
+    # Stated tolerance: 0.1 % of the predicted peak over the whole 0.6 s (measured: about 4e-6 of it; the
+    # prediction with tau_ext's sign flipped is off by 200 %, scaled by 2 by 50 %, by 1/2 by 100 %, and without
+    # the 1.5 H sampling delay by 0.3 %).
+    assert err < 1e-3
 
 
 @pytest.mark.parametrize("f_n", [12.0, 14.0, 20.0, 30.0])

@@ -74,16 +74,23 @@ def pid_z(f, h):
     return c
 
 
-def sampled_loop(plant, velocity, k_fb, c, figures, h):
+def sampled_loop(plant, velocity, k_fb, c, figures, h, k_acc=0.0, f_acc=100.0):
     """Open loop L(z) in state space: PID, one step of delay, ZOH plant; the
     compensation c k_fb v from the sampled velocity is applied one step late
-    together with the PID output."""
+    together with the PID output. With k_acc the acceleration term c k_acc a
+    is added, a = (2 pi f_acc s / (s + 2 pi f_acc)) v on the sampled velocity,
+    discretised by scipy with a first-order (triangle) hold: the velocity
+    taken linear between samples, as the controller's filter assumes."""
     delay = control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], h)
     G = control.c2d(control.ss(plant), h, "zoh")
     u_per_pid = delay
     if c:
         Gv = control.c2d(control.ss(velocity), h, "zoh")
-        u_per_pid = control.feedback(delay, c * k_fb * Gv, sign=1)
+        comp = k_fb * Gv
+        if k_acc:
+            a = 2 * np.pi * f_acc
+            comp = comp + k_acc * control.series(Gv, control.c2d(control.ss(control.tf([a, 0], [1, a])), h, "foh"))
+        u_per_pid = control.feedback(delay, c * comp, sign=1)
     return control.series(control.ss(pid_z(figures, h)), u_per_pid, G)
 
 
@@ -284,11 +291,31 @@ def test_loops_tuned_for_one_millisecond_stay_stable(kind, amplitude, c):
 def test_acceleration_term_changes_the_electric_response_only_in_the_transient():
     """Seed 000 calls the J_m a_l term of H(11) negligible in the frequency
     range of interest. Measured on the 10 N.m step: it matters while the load
-    accelerates (the first tens of ms) and vanishes after."""
-    t, without, _ = force_step("electric", str(DIST), 10.0, {"compensation_gain": 1.0})
+    accelerates (the first tens of ms) and vanishes after. The change it makes
+    is checked against the sampled linear loop with the documented term
+    (N R / K_i) J_m a_l, a_l the 100 Hz filtered derivative of the sampled
+    load velocity."""
+    t, without, fig = force_step("electric", str(DIST), 10.0, {"compensation_gain": 1.0})
     _, with_acc, _ = force_step("electric", str(DIST), 10.0,
                                 {"compensation_gain": 1.0, "include_acceleration_term": True})
     d = np.abs(with_acc - without)
     print(f"acceleration term: peak change {d.max():.3f} N.m ({d.max() / 10:.1%} of the step) at "
           f"{t[np.argmax(d)] * 1e3:.1f} ms; after 20 ms {d[t > 0.02].max():.3f} N.m, after 50 ms {d[t > 0.05].max():.4f} N.m")
     assert d[t > 0.05].max() < 0.01 * 10.0
+    plant, velocity, k_v = electric_models()
+    k_a = ELE["N"] * ELE["R"] / ELE["K_i"] * ELE["J_m"]
+
+    def linear(k_acc):
+        cl = control.feedback(sampled_loop(plant, velocity, k_v, 1.0, fig, H, k_acc=k_acc), 1)
+        return np.asarray(control.forced_response(cl, T=t, U=np.full(len(t), 10.0))[1]).ravel()
+
+    d_sim, d_lin = with_acc - without, linear(k_a) - linear(0.0)
+    i_sim, i_lin = np.argmax(np.abs(d_sim)), np.argmax(np.abs(d_lin))
+    err = np.max(np.abs(d_sim - d_lin)) / abs(d_lin[i_lin])
+    print(f"linear prediction: change {d_lin[i_lin]:.4f} N.m at {t[i_lin] * 1e3:.1f} ms (co-sim {d_sim[i_sim]:.4f} N.m "
+          f"at {t[i_sim] * 1e3:.1f} ms); max |co-sim - linear| over 0.3 s = {err:.1e} of the peak change")
+    # The step stays below the voltage limit (the loops match the linear model to 5e-11 N.m), so the whole
+    # difference trajectory is compared. Stated tolerance: 0.1 % of the predicted peak change (measured: about
+    # 7e-12 of it; the prediction with the term's sign flipped is off by 210 %, scaled by 2 by 53 %, by 1/2 by
+    # 110 %, and with the filter discretised by ZOH instead of the first-order hold by 3.3 %).
+    assert err < 1e-3

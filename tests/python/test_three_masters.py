@@ -71,7 +71,7 @@ RECORD = {
 }
 # Same FMUs, same order, same floating-point operations: the masters differ
 # only in how they pass doubles around, so agreement is to rounding.
-REL_TOL = 1e-9  # observed: at most 1e-14, i.e. rounding
+REL_TOL = 1e-9  # observed: at most 7.5e-14 (printed with -s), i.e. rounding
 
 
 class System:

@@ -818,7 +818,7 @@ fn list(args: &SweepArgs, designs: &Designs, range: std::ops::Range<usize>) -> R
         csv.write_record(&row)?;
     }
     csv.flush()?;
-    // For splitting the list (scripts/perf/dask_sweep.py reads this).
+    // How the list splits into levels of the outermost variable.
     eprintln!(
         "list: {} designs ({}), in blocks of {} that share the outermost value",
         range.len(),
