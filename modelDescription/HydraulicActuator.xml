@@ -267,8 +267,8 @@
       <Unknown index="7" dependencies=""/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
-      <Unknown index="10" dependencies="20 21"/>
-      <Unknown index="11" dependencies="20 21"/>
+      <Unknown index="10" dependencies="20"/>
+      <Unknown index="11" dependencies="21"/>
       <Unknown index="12" dependencies="20 21"/>
       <Unknown index="13" dependencies=""/>
     </Outputs>
@@ -280,8 +280,8 @@
       <Unknown index="7" dependencies="30"/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies="14 15 16 17 18 19 29 30 35 42"/>
-      <Unknown index="10" dependencies="14 15 20 21 22 23 30 31 42"/>
-      <Unknown index="11" dependencies="14 15 20 21 22 23 30 31 33 34 42"/>
+      <Unknown index="10" dependencies="14 15 20 22 23 30 31 42"/>
+      <Unknown index="11" dependencies="14 15 21 22 23 30 31 33 34 42"/>
       <Unknown index="12" dependencies="14 15 20 21 22 23 30 31 34 42"/>
       <Unknown index="13" dependencies=""/>
       <Unknown index="43" dependencies="14 15 30 42"/>

@@ -245,8 +245,8 @@
       <Unknown index="7" dependencies=""/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies="2"/>
-      <Unknown index="10" dependencies="20 21"/>
-      <Unknown index="11" dependencies="20 21"/>
+      <Unknown index="10" dependencies="20"/>
+      <Unknown index="11" dependencies="21"/>
       <Unknown index="12" dependencies="20 21"/>
       <Unknown index="13" dependencies="3"/>
     </Outputs>
@@ -257,8 +257,8 @@
       <Unknown index="7" dependencies="26"/>
       <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies="2 14 15 16 17 18 19 26 31"/>
-      <Unknown index="10" dependencies="14 15 20 21 22 23 26 27"/>
-      <Unknown index="11" dependencies="14 15 20 21 22 23 26 27 29 30"/>
+      <Unknown index="10" dependencies="14 15 20 22 23 26 27"/>
+      <Unknown index="11" dependencies="14 15 21 22 23 26 27 29 30"/>
       <Unknown index="12" dependencies="14 15 20 21 22 23 26 27 30"/>
       <Unknown index="13" dependencies="3 14 15 26 32 33 34 35"/>
       <Unknown index="38" dependencies="14 15 26"/>

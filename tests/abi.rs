@@ -108,19 +108,13 @@ fn instantiate_refuses_bad_arguments_with_a_message<M: FmuModel>() {
     )
     .is_null());
     assert!(last_message("guid").contains("GUID {bad}"));
-    assert!(
-        instantiate_with::<M>("nores", fmi2Type_fmi2CoSimulation, &g, None, Some(&cb)).is_null()
-    );
-    assert!(last_message("nores").contains("fmuResourceLocation"));
-    assert!(instantiate_with::<M>(
-        "relres",
-        fmi2Type_fmi2CoSimulation,
-        &g,
-        Some("resources"),
-        Some(&cb)
-    )
-    .is_null());
-    assert!(last_message("relres").contains("not a URI"));
+    // No model reads resources: NULL, "" (the standard's example master)
+    // and a plain path instantiate as a URI does.
+    for res in [None, Some(""), Some("resources")] {
+        let c = instantiate_with::<M>("res", fmi2Type_fmi2CoSimulation, &g, res, Some(&cb));
+        assert!(!c.is_null(), "{}: fmuResourceLocation {res:?}", M::NAME);
+        unsafe { abi::free_instance::<M>(c) };
+    }
 }
 
 fn null_and_foreign_components_are_refused_without_crashing<M: FmuModel>() {

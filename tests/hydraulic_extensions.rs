@@ -988,8 +988,12 @@ fn port_outputs_depend_directly_on_the_supply_and_tank_pressures() {
     let vars = H::variables();
     let index = |n: &str| vars.iter().position(|v| v.name == n).unwrap() + 1;
     let xml = model_description_xml::<H>();
-    let inputs = format!("{} {}", index("supply_pressure"), index("tank_pressure"));
-    for name in ["supply_flow", "tank_flow", "hydraulic_power"] {
+    let (p_s, p_t) = (index("supply_pressure"), index("tank_pressure"));
+    for (name, inputs) in [
+        ("supply_flow", format!("{p_s}")),
+        ("tank_flow", format!("{p_t}")),
+        ("hydraulic_power", format!("{p_s} {p_t}")),
+    ] {
         let want = format!(
             "<Unknown index=\"{}\" dependencies=\"{inputs}\"/>",
             index(name)
@@ -1033,7 +1037,9 @@ fn penetration(f: f64, k_s: f64) -> f64 {
 
 #[test]
 fn end_stops_hold_the_piston_within_half_a_millimetre_up_to_the_stated_force() {
-    for sign in [1.0, -1.0] {
+    // docs/model-reference.md, End stops: 9.5 kN extending and 34.6 kN
+    // retracting with k_s = 1e8 N/m, 60.6 and 155 kN with 1e9 N/m.
+    for (sign, stated, stated_stiffer) in [(1.0, 9.5e3, 60.6e3), (-1.0, 34.6e3, 155e3)] {
         let limit = solve(0.0, 50e3, |f| penetration(sign * f, 1e8) - 0.5e-3);
         let at_10kn = penetration(sign * 10e3, 1e8);
         let stiffer = solve(0.0, 200e3, |f| penetration(sign * f, 1e9) - 0.5e-3);
@@ -1045,8 +1051,201 @@ fn end_stops_hold_the_piston_within_half_a_millimetre_up_to_the_stated_force() {
             stiffer / 1e3
         );
         assert!(penetration(sign * 1e3, 1e8) < 0.5e-3);
-        assert!(limit > 5e3 && limit < 50e3, "{limit}");
-        assert!(stiffer > 2.0 * limit);
+        // Observed 9.51 and 34.56 kN, 60.56 and 155.04 kN (0.1 % from the
+        // doc's rounded numbers); 1 % still leaves the integrator room and
+        // catches any change of the stop law (halving c_s moves them by more).
+        assert!(
+            (limit - stated).abs() < 0.01 * stated,
+            "{limit} vs stated {stated}"
+        );
+        assert!(
+            (stiffer - stated_stiffer).abs() < 0.01 * stated_stiffer,
+            "{stiffer} vs stated {stated_stiffer}"
+        );
+    }
+}
+
+/// The hydraulic stiffness of the sealed chambers at piston position x,
+/// beta (A_a^2 / V_a + A_b^2 / V_b) (seed 000 H(12,14)), with dead volumes v0.
+fn sealed_stiffness(x: f64, v0: f64) -> f64 {
+    let (aa, ab) = areas();
+    BETA * (aa * aa / (v0 + aa * x) + ab * ab / (v0 + ab * (L - x)))
+}
+
+/// The static penetration delta >= 0 into the stop at x_stop (0 or L) under
+/// |F_ext| = f towards it, valve closed, pure oil, from F(0) = 0 at x_stop.
+///
+/// The closed valve seals both chambers (critically centred spool at 0, no
+/// underlap: every edge shut), so each keeps its oil: dp = -beta dV / V,
+/// p_i = p_i0 + beta ln(V_i0 / V_i). At rest (v = 0, no damping force) the
+/// load balances F(delta) + F_ext + F_stop = 0, F_stop = k_s delta, i.e.
+///   |F_ext| = k_s delta + |F(delta)|,
+///   |F(delta)| = A_a beta ln(V_a0 / V_a) + A_b beta ln(V_b / V_b0) (into x = 0),
+///   with V_a = V_0 - A_a delta, V_b = V_0 + A_b (L + delta), and mirrored
+///   into x = L: the oil, compressed on one side and expanded on the other,
+///   pushes back like a spring of about K_h in parallel with k_s, so that the
+///   doc's "(|F_ext| + hydraulic force) / k_s" holds with the hydraulic
+///   force F(delta) of the balance, not F(0) = 0.
+fn static_penetration(f: f64, k_s: f64, into_l: bool) -> f64 {
+    let (aa, ab) = areas();
+    let oil = |delta: f64| {
+        let (va0, vb0) = volumes(if into_l { L } else { 0.0 });
+        let x = if into_l { L + delta } else { -delta };
+        let (va, vb) = volumes(x);
+        (aa * BETA * (va0 / va).ln() - ab * BETA * (vb0 / vb).ln()).abs()
+    };
+    solve(0.0, 2.0 * f / k_s, |delta| k_s * delta + oil(delta) - f)
+}
+
+/// A step of F_ext towards a stop, the piston resting on it, valve closed:
+/// (samples, the time step of the first 6 ms).
+fn pressed_against_the_stop(f: f64, k_s: f64, into_l: bool) -> Vec<Sample> {
+    let x_stop = if into_l { L } else { 0.0 };
+    let f_ext = if into_l { f } else { -f };
+    let mut s = sim(&[
+        ("end_stop_stiffness", k_s),
+        ("position_start", x_stop),
+        ("external_force", f_ext),
+    ]);
+    let mut out = record(&mut s, 6e-3, 2e-6, |_| vec![]);
+    out.extend(record(&mut s, 0.05, 1e-4, |_| vec![]));
+    out
+}
+
+#[test]
+fn end_stop_penetration_under_a_static_load_and_its_ring_down_match_the_contact_closed_forms() {
+    let zeta = 0.7;
+    let f = 5e3;
+    for (k_s, into_l) in [(1e8, false), (1e8, true), (1e9, false)] {
+        let x_stop = if into_l { L } else { 0.0 };
+        let out = pressed_against_the_stop(f, k_s, into_l);
+        let depth = |o: &Sample| if into_l { o.x - L } else { -o.x };
+        // (a) Static: 50 ms is about 50 decay times 1/(zeta_eff w_n) = 1.0 ms.
+        let settled = depth(out.last().unwrap());
+        let want = static_penetration(f, k_s, into_l);
+        let rigid_oil = f / k_s;
+        // The balance with the model's own load-cell output F: k_s delta = |F_ext| - |F|.
+        let s_end = out.last().unwrap();
+        let (aa, ab) = areas();
+        let f_oil = (aa * s_end.p_a - ab * s_end.p_b).abs();
+        let from_f = (f - f_oil) / k_s;
+        println!(
+            "k_s = {k_s:e}, into x = {x_stop}: static penetration under {f} N {settled:.6e} m, \
+             closed form {want:.6e} m (rel. {:.1e}; |F_ext|/k_s would be {rigid_oil:.3e}), \
+             (|F_ext| - |F|)/k_s = {from_f:.6e} m (rel. {:.1e})",
+            (settled - want) / want,
+            (from_f - settled) / want
+        );
+        // Observed within 1.2e-12 (settled to rounding); 1e-6 is still far
+        // inside the 5-35 % by which |F_ext|/k_s alone (no oil) is off, and a
+        // doubled k_s halves delta.
+        assert!((settled - want).abs() < 1e-6 * want, "{settled} vs {want}");
+        // The doc's form, delta = (|F_ext| - |F|) / k_s with the load-cell
+        // output F at rest: observed within 1e-15.
+        assert!((from_f - settled).abs() < 1e-6 * want);
+
+        // (b) Ring-down: in contact the load is M d'' + (c_s + B) d' + (k_s + K_h) d = |F_ext|,
+        // linearised about the stop (K_h varies by < 1 % over the penetration),
+        // with c_s = 2 zeta_s sqrt(k_s M): the hydraulic spring K_h acts in
+        // parallel with the stop's (both on the load at its position), so the
+        // damping ratio of the contact is zeta_eff = (c_s + B) / (2 sqrt((k_s + K_h) M)),
+        // below zeta_s = 0.7 when K_h is not small against k_s.
+        let k_h = sealed_stiffness(x_stop, V0);
+        let c_s = 2.0 * zeta * (k_s * M).sqrt();
+        let k = k_s + k_h;
+        let zeta_eff = (c_s + B) / (2.0 * (k * M).sqrt());
+        let w_d = (k / M).sqrt() * (1.0 - zeta_eff * zeta_eff).sqrt();
+        let overshoot_want = (-zeta_eff * PI / (1.0 - zeta_eff * zeta_eff).sqrt()).exp();
+        let (i_peak, peak) = out
+            .iter()
+            .map(depth)
+            .enumerate()
+            .fold((0, 0.0), |m, (i, d)| if d > m.1 { (i, d) } else { m });
+        let overshoot = peak / settled - 1.0;
+        let t_peak = out[i_peak].t;
+        // Never leaves the stop (the step response of the contact stays >= 0).
+        let left = out[1..].iter().map(depth).fold(f64::INFINITY, f64::min);
+        println!(
+            "  K_h = {k_h:.4e} N/m ({:.1} % of k_s), zeta_eff = {zeta_eff:.4}: overshoot {overshoot:.5} \
+             (closed form {overshoot_want:.5}, rel. {:.1e}; with zeta_s = 0.7 and no K_h {:.5}); \
+             peak at {:.4} ms (pi / w_d = {:.4} ms); least penetration after the start {left:.3e} m",
+            100.0 * k_h / k_s,
+            (overshoot - overshoot_want) / overshoot_want,
+            (-zeta * PI / (1.0f64 - zeta * zeta).sqrt()).exp(),
+            t_peak * 1e3,
+            PI / w_d * 1e3
+        );
+        assert!(left > 0.0);
+        // Observed within 0.25, 0.13 and 0.01 % (the linearised K_h, which
+        // stiffens by up to 0.7 % over the penetration, and the peak sampled
+        // every 2 us); halving c_s gives 0.39 instead of 0.115 at k_s = 1e8.
+        assert!(
+            (overshoot - overshoot_want).abs() < 0.01 * overshoot_want,
+            "{overshoot} vs {overshoot_want}"
+        );
+        // Observed 0.16, 0.07 and 0.10 % early (the stiffening K_h, the 2 us
+        // sampling); doubling k_s would make it 28-40 % early.
+        assert!(
+            (t_peak - PI / w_d).abs() < 0.01 * PI / w_d,
+            "{t_peak} vs {}",
+            PI / w_d
+        );
+    }
+}
+
+#[test]
+fn end_stop_impact_rebounds_with_the_restitution_of_a_contact_that_only_pushes() {
+    // The load coasts into the stop at x = 0 and bounces off. The chambers
+    // are made soft (dead volumes 1 m3: K_h = 72 N/m, 7e-7 of k_s; its
+    // 0.07 N after the 1 mm approach changes v_out by 5e-5, where 10 l and
+    // their 7 N, acting through the contact, added 0.4 %) and the load
+    // damping B zero, so the contact is the stop alone:
+    // M d'' + c_s d' + k_s d = 0 for the penetration d, d(0) = 0, d'(0) = v_in,
+    // d = v_in/w_d e^(-zeta w_n t) sin(w_d t). The stop only pushes
+    // (F_stop = max(0, k_s d + c_s d')), so the load leaves it when
+    // k_s d + c_s d' = 0, at w_d t_s = phi = pi - atan(2 zeta sqrt(1 - zeta^2) / (1 - 2 zeta^2))
+    // (zeta < 1/sqrt(2)), still inside the stop, and moves out freely at
+    // d'(t_s): e = |v_out| / v_in = e^(-zeta phi / sqrt(1 - zeta^2)) |cos phi - zeta/sqrt(1 - zeta^2) sin phi|.
+    // (The restitution e^(-zeta pi / sqrt(1 - zeta^2)) of a contact that also
+    // pulls, 0.046 for zeta = 0.7, is not this model's.)
+    let v0_big = 1.0;
+    let restitution = |zeta: f64| {
+        let r = (1.0 - zeta * zeta).sqrt();
+        let phi = PI - (2.0 * zeta * r / (1.0 - 2.0 * zeta * zeta)).atan();
+        (-zeta * phi / r).exp() * (phi.cos() - zeta / r * phi.sin()).abs()
+    };
+    for zeta in [0.7, 0.3] {
+        let mut s = sim(&[
+            ("end_stop_damping_ratio", zeta),
+            ("dead_volume_a", v0_big),
+            ("dead_volume_b", v0_big),
+            ("load_damping", 0.0),
+            ("position_start", 1e-3),
+        ]);
+        // 2 kN for 5 ms: 0.2 m/s after 0.5 mm; then 0.5 mm of coasting.
+        let out = record(&mut s, 0.02, 1e-4, |t| {
+            vec![("external_force", if t < 4.95e-3 { -2e3 } else { 0.0 })]
+        });
+        let first_in = out.iter().position(|o| o.x < 0.0).unwrap();
+        let v_in = out[first_in - 1].v;
+        let first_out = first_in + out[first_in..].iter().position(|o| o.x > 0.0).unwrap();
+        let v_out = out[first_out].v;
+        let depth = out.iter().map(|o| -o.x).fold(0.0, f64::max);
+        let e = -v_out / v_in;
+        let want = restitution(zeta);
+        let k_h = sealed_stiffness(0.0, v0_big);
+        println!(
+            "zeta_s = {zeta}: impact at {v_in:.5} m/s, rebound {v_out:.5} m/s, e = {e:.5} \
+             (closed form {want:.5}, rel. {:.1e}; a pulling contact's {:.5}); deepest {depth:.3e} m; \
+             K_h = {k_h:.3e} N/m",
+            (e - want) / want,
+            (-zeta * PI / (1.0 - zeta * zeta).sqrt()).exp()
+        );
+        assert!(v_in < -0.19 && out[first_in - 1].t > 5e-3);
+        // Observed within 1.6e-6 (zeta 0.7) and 1.1e-5 (0.3); halving c_s
+        // (zeta 0.35: e = 0.40) or doubling k_s in the law (zeta 0.49: e = 0.30)
+        // is far outside 0.1 %.
+        assert!((e - want).abs() < 1e-3 * want, "e = {e} vs {want}");
     }
 }
 

@@ -191,14 +191,10 @@ pub unsafe fn instantiate<M: FmuModel>(
             Some(Ok(s)) => s,
             _ => return fail("fmi2Instantiate: fmuGUID is NULL or not UTF-8".into()),
         };
-        let resources = match unsafe { c_str(resource_location) } {
-            Some(Ok(s)) => Some(s),
-            Some(Err(_)) => {
-                return fail("fmi2Instantiate: fmuResourceLocation is not UTF-8".into())
-            }
-            None => None,
-        };
-        match Instance::<M>::new(logger(), guid, resources) {
+        // No model reads resources, so any fmuResourceLocation will do,
+        // NULL and "" too (the standard's own example master passes "").
+        let _ = resource_location;
+        match Instance::<M>::new(logger(), guid) {
             Ok(inst) => Box::into_raw(inst) as fmi2Component,
             Err(message) => fail(message),
         }

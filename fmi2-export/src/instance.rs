@@ -205,26 +205,13 @@ impl<M: FmuModel> Instance<M> {
     pub const MAGIC: u64 = magic_of(M::NAME);
 
     /// fmi2Instantiate after the C layer has converted its arguments.
-    pub fn new(
-        logger: Logger,
-        guid: &str,
-        resource_location: Option<&str>,
-    ) -> Result<Box<Self>, String> {
+    pub fn new(logger: Logger, guid: &str) -> Result<Box<Self>, String> {
         let expected = M::GUID;
         if guid != expected {
             return Err(format!(
                 "fmi2Instantiate: GUID {guid} does not match this FMU ({} has {expected})",
                 M::NAME
             ));
-        }
-        match resource_location {
-            None => return Err("fmi2Instantiate: fmuResourceLocation is NULL".into()),
-            Some(uri) if !uri.contains("://") && !uri.starts_with("file:/") => {
-                return Err(format!(
-                    "fmi2Instantiate: fmuResourceLocation {uri:?} is not a URI (expected file:///...)"
-                ))
-            }
-            Some(_) => {}
         }
         Ok(Box::new(Instance {
             magic: Self::MAGIC,
@@ -238,7 +225,7 @@ impl<M: FmuModel> Instance<M> {
 
     /// An instance for in-process use (tests, benchmarks, the runner).
     pub fn in_process(name: &str) -> Box<Self> {
-        Self::new(Logger::silent(name), M::GUID, Some("file:///")).expect("own GUID")
+        Self::new(Logger::silent(name), M::GUID).expect("own GUID")
     }
 
     pub fn magic(&self) -> u64 {
@@ -339,6 +326,14 @@ impl<M: FmuModel> Instance<M> {
     pub fn exit_initialization_mode(&mut self) -> CallResult {
         self.initialize_model()
             .map_err(|e| CallError::error(format!("fmi2ExitInitializationMode: {e}")))?;
+        // As after a step: no NaN or infinity leaves the FMU.
+        if let Some((name, x)) = non_finite_output(&self.sim.model, &self.index.real_outputs) {
+            self.sim.initialized = false;
+            return Err(CallError::error(format!(
+                "fmi2ExitInitializationMode: output {name} is {x} with these parameters and \
+                 inputs; the instance stays in Initialization Mode"
+            )));
+        }
         self.sim.phase = StepComplete;
         Ok(())
     }
@@ -455,7 +450,11 @@ impl<M: FmuModel> Instance<M> {
             self.apply_all(&mut model, base, vrs, &value);
             self.sim.model = model;
         }
-        if touches_parameter && self.sim.phase != StepComplete {
+        // Before initialisation ends, outputs follow every value set, inputs
+        // included (FMI 2.0 section 4.2.4: in Initialization Mode inputs are
+        // set and outputs got interchangeably): the next get or
+        // fmi2ExitInitializationMode initialises the model again.
+        if self.sim.phase != StepComplete {
             self.sim.initialized = false;
         }
         Ok(())

@@ -58,9 +58,12 @@ pub struct Logger {
     callback: fmi2CallbackLogger,
     environment: fmi2ComponentEnvironment,
     instance_name: CString,
+    /// loggingOn for every category not switched by name.
     debug_logging: bool,
-    /// Categories enabled by fmi2SetDebugLogging; empty = all.
-    enabled: Vec<&'static str>,
+    /// Categories fmi2SetDebugLogging switched by name, on or off (FMI 2.0
+    /// section 2.1.5: a call with categories applies loggingOn to those,
+    /// one without them to all).
+    switched: Vec<(&'static str, bool)>,
 }
 
 // The callback and environment are the master's; FMI lets one instance be
@@ -79,7 +82,7 @@ impl Logger {
             environment,
             instance_name: CString::new(instance_name.replace('\0', "")).unwrap_or_default(),
             debug_logging,
-            enabled: Vec::new(),
+            switched: Vec::new(),
         }
     }
 
@@ -93,8 +96,23 @@ impl Logger {
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: Vec<&'static str>) {
-        self.debug_logging = on;
-        self.enabled = categories;
+        if categories.is_empty() {
+            self.debug_logging = on;
+            self.switched.clear();
+        }
+        for c in categories {
+            match self.switched.iter_mut().find(|(name, _)| *name == c) {
+                Some(entry) => entry.1 = on,
+                None => self.switched.push((c, on)),
+            }
+        }
+    }
+
+    fn category_on(&self, category: &str) -> bool {
+        self.switched
+            .iter()
+            .find(|(name, _)| *name == category)
+            .map_or(self.debug_logging, |&(_, on)| on)
     }
 
     /// Errors and fatal errors are always reported; warnings and debug
@@ -105,8 +123,7 @@ impl Logger {
         };
         let category = level.category();
         let always = matches!(level, Level::Error | Level::Fatal);
-        let category_on = self.enabled.is_empty() || self.enabled.contains(&category);
-        let wanted = always || (self.debug_logging && category_on);
+        let wanted = always || self.category_on(category);
         if !wanted {
             return;
         }
@@ -125,7 +142,36 @@ impl Logger {
         }
     }
 
+    /// Whether debug messages (category logAll) are wanted.
     pub fn debug_enabled(&self) -> bool {
-        self.debug_logging
+        self.category_on(Level::Debug.category())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// FMI 2.0 section 2.1.5: fmi2SetDebugLogging with categories switches
+    /// those, without categories all of them; errors are always reported.
+    #[test]
+    fn debug_logging_switches_the_named_categories_or_all() {
+        let warning = Level::Warning.category();
+        let debug = Level::Debug.category();
+        let mut l = Logger::silent("x");
+        assert!(!l.category_on(warning) && !l.debug_enabled());
+        l.set_debug_logging(true, vec![warning]);
+        assert!(l.category_on(warning) && !l.debug_enabled());
+        l.set_debug_logging(true, vec![debug]);
+        assert!(l.category_on(warning) && l.debug_enabled());
+        l.set_debug_logging(false, vec![warning]);
+        assert!(!l.category_on(warning) && l.debug_enabled());
+        l.set_debug_logging(true, vec![]);
+        assert!(l.category_on(warning) && l.debug_enabled());
+        l.set_debug_logging(false, vec![debug]);
+        assert!(l.category_on(warning) && !l.debug_enabled());
+        l.set_debug_logging(false, vec![]);
+        assert!(!l.category_on(warning) && !l.debug_enabled());
+        assert!(!l.category_on(Level::Error.category()));
     }
 }

@@ -5,8 +5,22 @@
 use serde::{Deserialize, Serialize};
 
 use super::pid::{Pid, PidGains};
-use super::pid_tuning::{tune_sampled, Criterion};
+use super::pid_tuning::{tune_sampled, Criterion, Tuning};
 use crate::analysis::sampled::SampledPlant;
+
+/// The last tuning and the plant it was for. A master that sets inputs in
+/// Initialization Mode makes the FMU initialise again (FMI 2.0 section
+/// 4.2.4); the plant, from the parameters only, is then the same and the
+/// tuning (tens of ms) is not repeated. A cache: not part of an FMU
+/// state's bytes, and equal whatever it holds.
+#[derive(Debug, Clone, Default)]
+pub struct LastTuning(Option<(SampledPlant, Tuning)>);
+
+impl PartialEq for LastTuning {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
 
 /// Settings a user gives and what the tuning chose.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -26,6 +40,8 @@ pub struct TunedPid {
     pub crossover: f64,
     pub settling_time: f64,
     pub pid: Pid,
+    #[serde(skip)]
+    pub last_tuning: LastTuning,
 }
 
 impl TunedPid {
@@ -37,8 +53,15 @@ impl TunedPid {
     ) -> Result<(), String> {
         if self.auto_tune {
             let sp = plant().ok_or("the controller's plant model cannot be linearised")?;
-            let t = tune_sampled(sp, &Criterion::default())
-                .map_err(|e| format!("auto-tuning failed: {e}"))?;
+            let t = match &self.last_tuning.0 {
+                Some((last, t)) if *last == sp => t.clone(),
+                _ => {
+                    let t = tune_sampled(sp.clone(), &Criterion::default())
+                        .map_err(|e| format!("auto-tuning failed: {e}"))?;
+                    self.last_tuning.0 = Some((sp, t.clone()));
+                    t
+                }
+            };
             self.gains = t.gains;
             self.phase_margin_deg = t.margins.phase_margin_deg;
             self.gain_margin = t.margins.gain_margin;

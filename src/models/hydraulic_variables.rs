@@ -41,7 +41,7 @@ macro_rules! hydraulic_outputs {
                 .supply())
             .output()
             .display("l/min")
-            .feedthrough(&["supply_pressure", "tank_pressure"])
+            .feedthrough(&["supply_pressure"])
             .describe("Flow drawn from the supply port, Q_P = Q_PA + Q_PB"),
             $crate::real_out!($m, "tank_flow", 18, $crate::units::CUBIC_METRE_PER_SECOND, |m: &$m| m
                 .p
@@ -49,7 +49,7 @@ macro_rules! hydraulic_outputs {
                 .tank())
             .output()
             .display("l/min")
-            .feedthrough(&["supply_pressure", "tank_pressure"])
+            .feedthrough(&["tank_pressure"])
             .describe("Flow returned to the tank port, Q_T = Q_AT + Q_BT + Q_RA + Q_RB"),
             $crate::real_out!($m, "hydraulic_power", 19, $crate::units::WATT, |m: &$m| m
                 .p

@@ -4,7 +4,8 @@
 /// The variables every tuned-PID controller declares: settings (value
 /// references 300-306) and what was used (400-408), with the gains' units.
 /// The settings' ranges are declared here and enforced on set: c in
-/// [0, 10], manual gains >= 0, sample_period in (0, 0.1] s.
+/// [0, 10], manual gains >= 0, sample_period in [1 us, 0.1 s] (the
+/// auto-tune's step analysis takes its 30 s horizon in samples of it).
 /// `tuned_pid_variables!(Model, path.to.tuned_pid, KP_UNIT, KI_UNIT, KD_UNIT)`.
 macro_rules! tuned_pid_variables {
     ($m:ty, $($t:ident).+, $kp:expr, $ki:expr, $kd:expr) => {
@@ -40,7 +41,7 @@ macro_rules! tuned_pid_variables {
             $crate::real_var!($m, "sample_period", 306, $crate::units::SECOND, $($t).+ .sample_period)
                 .parameter(1e-4)
                 .display("ms")
-                .positive_at_most(0.1)
+                .range(1e-6, 0.1)
                 .describe("Controller period the gains are tuned for; use the master's communication step"),
             $crate::real_out!($m, "proportional_gain_used", 400, $kp, |m: &$m| m.$($t).+ .gains.kp)
                 .calculated()

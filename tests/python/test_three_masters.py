@@ -5,7 +5,11 @@ masters, gives our runner's outputs:
     `CosimExecution.from_ssp_file(SYSTEM.ssp)` with no step size, so the
     step comes from the file's osp:FixedStepAlgorithm annotation, and the
     parameter values from its inline bindings; against
-    `actuator-fmus run SYSTEM.ssp`.
+    `actuator-fmus run SYSTEM.ssp --first-inputs propagated`: libcosim
+    passes the outputs' initial values to the connected inputs in
+    Initialization Mode until they settle, so every FMU initialises with
+    them (FMI 2.0 section 4.2.4 lets a master set inputs and get outputs
+    there interchangeably).
 (b) fmpy's own SSP master, `fmpy.ssp.simulation.simulate_ssp`, with the
     parameter set the archive ships (resources/parameters.ssv, read with
     `fmpy.ssp.ssd.read_ssv`; simulate_ssp ignores inline bindings). Its
@@ -224,7 +228,10 @@ def test_libcosim_loads_and_runs_the_file_unchanged(system, tmp_path):
             if v.type == "Enumeration" and v.name in values:
                 assert values[v.name] == int(v.start), f"{name}.{v.name}: libcosim would not set {values[v.name]}"
     t_lc, lc = run_libcosim_ssp(system, record)
-    t_rs, rs = run_runner(system.path, record, tmp_path)
+    # libcosim passes the outputs' initial values to the connected inputs in
+    # Initialization Mode, so the FMUs initialise with them: our runner's
+    # --first-inputs propagated.
+    t_rs, rs = run_runner(system.path, record, tmp_path, "--first-inputs", "propagated")
     assert len(t_rs) == int(round(system.stop / system.step)) + 1
     worst = compare(f"{system.path.stem} libcosim from_ssp_file vs runner", t_lc, lc, t_rs, rs, record)
     assert max(worst.values()) <= REL_TOL, worst

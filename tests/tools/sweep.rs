@@ -388,3 +388,47 @@ fn bad_requests_are_one_clear_line() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+#[test]
+fn a_propagated_start_sweeps_as_single_runs_do() {
+    // --first-inputs propagated initialises every FMU with its connected
+    // inputs (no saved state reused): each row's metrics are those of
+    // `run` with the same option and values.
+    let ssp = dist("HydraulicForceLoop.ssp");
+    let ssp = ssp.to_str().unwrap();
+    let common = ["--first-inputs", "propagated", "--stop", "0.05"];
+    let mut args = vec![
+        ssp,
+        "--vary",
+        "ctrl.compensation_gain=0,1",
+        "--metric",
+        "final(ctrl.valve_command)",
+        "--metric",
+        "max(plant.force)",
+        "--threads",
+        "2",
+    ];
+    args.extend_from_slice(&common);
+    let r = rows(&ok(&args));
+    for (row, c) in r[1..].iter().zip(["0", "1"]) {
+        let set = format!("ctrl.compensation_gain={c}");
+        let mut run = vec![
+            ssp,
+            "--set",
+            &set,
+            "--record",
+            "ctrl.valve_command,plant.force",
+        ];
+        run.extend_from_slice(&common);
+        let text = common::ok("run", &run);
+        let cols: Vec<Vec<f64>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        let last = cols.last().unwrap();
+        let peak = cols.iter().map(|c| c[2]).fold(f64::MIN, f64::max);
+        assert_eq!(row[2].parse::<f64>().unwrap(), last[1], "{row:?}");
+        assert_eq!(row[3].parse::<f64>().unwrap(), peak, "{row:?}");
+    }
+}

@@ -21,7 +21,10 @@ pub struct SimArgs {
     #[arg(long, value_enum, default_value_t = Order::Jacobi)]
     pub order: Order,
     /// What connected inputs hold in the first step: the initial values of
-    /// the outputs they are connected to, or zero (fmpy's simulate_ssp).
+    /// the outputs they are connected to, set after initialisation
+    /// (outputs) or already in Initialization Mode so that the FMUs
+    /// initialise with them (propagated, as libcosim), or zero (fmpy's
+    /// simulate_ssp).
     #[arg(long, value_enum, default_value_t = FirstInputs::Outputs)]
     pub first_inputs: FirstInputs,
     /// Parameter or unconnected input value, after the file's own:

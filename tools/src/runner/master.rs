@@ -28,9 +28,14 @@ pub enum Order {
 /// What connected inputs hold during the first step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum FirstInputs {
-    /// The initial values of the outputs they are connected to (as
-    /// libcosim and scripts/experiments/cosim.py).
+    /// The initial values of the outputs they are connected to, set after
+    /// fmi2ExitInitializationMode (as the FMI 2.0 standard's example master
+    /// and scripts/experiments/cosim.py).
     Outputs,
+    /// The same values, set in Initialization Mode and passed on until
+    /// none changes, so that every FMU initialises with its connected
+    /// inputs (as libcosim's initialisation).
+    Propagated,
     /// Zero, as fmpy's `simulate_ssp` starts every connector.
     Zero,
 }
@@ -270,8 +275,33 @@ pub fn initialise(sys: &mut System, plan: &Plan, inputs: Option<&Inputs>) -> Res
     if let Some(inputs) = inputs {
         inputs.apply(sys, plan.start)?;
     }
+    if plan.first_inputs == FirstInputs::Propagated {
+        propagate_initial_values(sys, plan.start)?;
+    }
     for s in &mut sys.slaves {
         s.exit_initialization(plan.start)?;
+    }
+    Ok(())
+}
+
+/// In Initialization Mode: connected inputs set from the outputs, pass
+/// after pass until no connection's value changes. One pass per FMU, plus
+/// the one that sees nothing change, settles any chain without an
+/// algebraic loop; a loop that has not settled by then is left as it is.
+pub fn propagate_initial_values(sys: &mut System, time: f64) -> Result<()> {
+    let mut exchange = Exchange::new(sys);
+    let mut last: Option<Vec<u64>> = None;
+    for _ in 0..=sys.slaves.len() {
+        exchange.run(sys, None, time)?;
+        let now: Vec<u64> = exchange
+            .groups
+            .iter()
+            .flat_map(|g| g.values.iter().map(|v| v.to_bits()))
+            .collect();
+        if last.as_ref() == Some(&now) {
+            break;
+        }
+        last = Some(now);
     }
     Ok(())
 }
@@ -291,7 +321,7 @@ pub fn run_steps(
     let mut exchange = Exchange::new(sys);
     let mut sampler = Sampler::new(probes);
     match plan.first_inputs {
-        FirstInputs::Outputs => exchange.run(sys, None, plan.start)?,
+        FirstInputs::Outputs | FirstInputs::Propagated => exchange.run(sys, None, plan.start)?,
         FirstInputs::Zero => zero_inputs(sys, plan.start)?,
     }
     if let Some(inputs) = inputs {

@@ -33,7 +33,7 @@ use fmi::fmi2::instance::FmuState;
 
 use super::designs::{self, Designs};
 use super::inputs::Inputs;
-use super::master::{self, Plan, Probe};
+use super::master::{self, FirstInputs, Plan, Probe};
 use super::metrics::{self, MetricSpec};
 use super::system::{self, System};
 use super::values::Value;
@@ -401,6 +401,14 @@ impl<'a> Worker<'a> {
     /// Initialise slave `i` for the design `row`: the system's parameter
     /// values, the design's and the inputs at the start time.
     fn initialise_slave(&mut self, i: usize, row: &[Value]) -> Result<()> {
+        self.set_up_slave(i, row)?;
+        self.sys.slaves[i].exit_initialization(self.job.plan.start)?;
+        self.timing.initialised += 1;
+        Ok(())
+    }
+
+    /// Slave `i` in Initialization Mode with the values of `initialise_slave`.
+    fn set_up_slave(&mut self, i: usize, row: &[Value]) -> Result<()> {
         let plan = &self.job.plan;
         let s = &mut self.sys.slaves[i];
         s.setup(plan.start, plan.stop)?;
@@ -427,8 +435,6 @@ impl<'a> Worker<'a> {
                 }
             }
         }
-        s.exit_initialization(plan.start)?;
-        self.timing.initialised += 1;
         Ok(())
     }
 
@@ -480,6 +486,20 @@ impl<'a> Worker<'a> {
     /// Every slave initialised for the design `row`, or restored from a
     /// saved state of the same key.
     fn initialise(&mut self, row: &[Value]) -> Result<()> {
+        if self.job.plan.first_inputs == FirstInputs::Propagated {
+            // Each FMU's start depends on the others' outputs: no reuse
+            // (plan_reuse), all initialised together.
+            let n = self.sys.slaves.len();
+            for i in 0..n {
+                self.set_up_slave(i, row)?;
+            }
+            master::propagate_initial_values(&mut self.sys, self.job.plan.start)?;
+            for s in &mut self.sys.slaves {
+                s.exit_initialization(self.job.plan.start)?;
+            }
+            self.timing.initialised += n;
+            return Ok(());
+        }
         for i in 0..self.sys.slaves.len() {
             let reuse = self.job.reuse[i];
             if reuse == Reuse::Never {
@@ -885,7 +905,9 @@ fn job(
         .as_ref()
         .map(|i| i.at(plan.start))
         .unwrap_or_default();
-    let (reuse, todo) = plan_reuse(sys, &designs, range.clone(), &at_start, args.fresh);
+    // A propagated start depends on every FMU's values: no state is reused.
+    let no_reuse = args.fresh || plan.first_inputs == FirstInputs::Propagated;
+    let (reuse, todo) = plan_reuse(sys, &designs, range.clone(), &at_start, no_reuse);
     let job = Job {
         plan,
         designs,
