@@ -544,3 +544,20 @@ fn a_panic_becomes_fmi2_fatal_and_the_fatal_state_refuses_everything_but_free() 
         abi::free_instance::<Faulty>(c);
     }
 }
+
+#[test]
+fn the_terminated_status_is_the_slaves_request_never_the_masters_terminate() {
+    // FMI 2.0 section 4.2.3: fmi2Terminated says whether the slave wants
+    // the simulation to end; ours never ask, also after fmi2Terminate.
+    type M = actuator_fmus::models::SeaPlant;
+    let c = in_state::<M>("status", S::Terminated).unwrap();
+    let mut v = 1;
+    unsafe {
+        assert_eq!(
+            abi::get_boolean_status::<M>(c, fmi2StatusKind_fmi2Terminated, &mut v),
+            OK
+        );
+        abi::free_instance::<M>(c);
+    }
+    assert_eq!(v, 0);
+}

@@ -638,8 +638,11 @@ impl<M: FmuModel> Instance<M> {
         Ok(self.sim.time)
     }
 
+    /// fmi2GetBooleanStatus(fmi2Terminated): whether the slave wants the
+    /// simulation to end (FMI 2.0 section 4.2.3), which ours never do; the
+    /// master's own fmi2Terminate is not a request of the slave's.
     pub fn terminated_status(&self) -> CallResult<bool> {
-        Ok(self.sim.phase == Terminated)
+        Ok(false)
     }
 
     /// Status getters that only make sense after an asynchronous doStep.
