@@ -51,7 +51,7 @@ RUNNER = os.environ.get("ACTUATOR_FMUS", str(ROOT / "target" / "release" / "actu
 # Dask settings for the cluster this script starts: the workers' statistical
 # profiler (a stack sample every 10 ms), the event-loop health tick (every
 # 20 ms) and the memory and system monitors wake every process tens of times
-# a second; an idle 2-worker LocalCluster takes 11-13 % of a core with the
+# a second; an idle 2-worker LocalCluster takes 10-13 % of a core with the
 # defaults and about 2 % with these (scripts/perf/sweep_benchmark.py prints
 # both). None of them changes what a task computes.
 QUIET = {
