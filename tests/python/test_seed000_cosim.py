@@ -157,7 +157,10 @@ def test_a_stiff_load_spring_cosimulates_to_its_static_deflection():
     m = step_metrics(r["time"], r["plant.force"], 0.0, F)
     print(f"settling {m['settling_time'] * 1e3:.1f} ms (predicted {predicted * 1e3:.1f} ms), "
           f"position {r['plant.position'][-1] * 1e3:.3f} mm")
-    assert m["settling_time"] < 1.5 * predicted
+    # Observed 69.4 ms against the linear prediction's 57.7 ms (1.20 x: the
+    # spring moves the operating point off the linearisation); both sides
+    # bounded, so a loop faster than the tuned one fails too.
+    assert 0.8 * predicted < m["settling_time"] < 1.5 * predicted
     assert abs(r["plant.position"][-1] - (HYD["x0"] + F / K)) < 2e-5
 
 
