@@ -81,7 +81,11 @@ pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'sta
 
     /// Check parameters against their physical ranges and each other.
     fn validate(&self) -> Result<(), ModelError>;
-    /// Compute the initial state (and any tuned quantities) from validated parameters.
+    /// Compute the initial state (and any tuned quantities) from validated
+    /// parameters and the current inputs. Called again, on the model it
+    /// left, whenever the master sets a value in Initialization Mode after
+    /// reading one (FMI 2.0 section 4.2.4), so it must not depend on its
+    /// own earlier result.
     fn initialize(&mut self) -> Result<(), ModelError>;
     /// Advance from `time` by `step` seconds with inputs held constant.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError>;
