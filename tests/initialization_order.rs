@@ -12,10 +12,13 @@
 //! process). And fmi2ExitInitializationMode refuses, naming the output,
 //! an initialisation that would hand the master an infinite output.
 
+mod common;
+
 use actuator_fmus::each_fmu;
 use actuator_fmus::fmi2::instance::Value;
 use actuator_fmus::fmi2::{BaseType, Causality, FmuModel, Instance, Kind};
 use actuator_fmus::models::HydraulicActuator;
+use common::vr;
 
 fn reals<M: FmuModel>(pick: impl Fn(Causality) -> bool) -> Vec<u32> {
     M::variables()
@@ -39,14 +42,6 @@ fn read<M: FmuModel>(inst: &mut Instance<M>, vrs: &[u32]) -> Vec<u64> {
 fn set_real<M: FmuModel>(inst: &mut Instance<M>, vr: u32, x: f64) {
     inst.set(BaseType::Real, &[vr], |_| Value::Real(x))
         .unwrap_or_else(|e| panic!("{}: set {vr} = {x}: {e:?}", M::NAME));
-}
-
-fn by_name<M: FmuModel>(name: &str) -> u32 {
-    M::variables()
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("{} has no {name}", M::NAME))
-        .value_reference
 }
 
 /// A value of each Real input away from its start and within its range.
@@ -110,10 +105,10 @@ fn outputs_read_in_initialization_mode_follow_the_inputs_set_after_them() {
 fn an_equilibrium_start_takes_the_load_force_set_after_a_read() {
     // The initial pressures balance external_force: they must see the
     // 500 N set after the first read (before the fix they kept 0 N's).
-    let eq = by_name::<HydraulicActuator>("start_in_equilibrium");
+    let eq = vr::<HydraulicActuator>("start_in_equilibrium");
     let run_eq = |interleaved: bool| {
-        let pa = by_name::<HydraulicActuator>("pressure_a");
-        let force = by_name::<HydraulicActuator>("external_force");
+        let pa = vr::<HydraulicActuator>("pressure_a");
+        let force = vr::<HydraulicActuator>("external_force");
         let mut inst = Instance::<HydraulicActuator>::in_process("eq");
         inst.set(BaseType::Boolean, &[eq], |_| Value::Boolean(true))
             .unwrap();
@@ -132,7 +127,7 @@ fn an_equilibrium_start_takes_the_load_force_set_after_a_read() {
             .unwrap();
         inst.enter_initialization_mode().unwrap();
         inst.exit_initialization_mode().unwrap();
-        f64::from_bits(read(&mut inst, &[by_name::<HydraulicActuator>("pressure_a")])[0])
+        f64::from_bits(read(&mut inst, &[vr::<HydraulicActuator>("pressure_a")])[0])
     };
     assert_eq!(after_read.to_bits(), set_first.to_bits());
     assert!(
@@ -146,7 +141,7 @@ fn smallest_sample_period_initialises<M: FmuModel>() {
     if !(has("sample_period") && has("auto_tune")) {
         return;
     }
-    let h = by_name::<M>("sample_period");
+    let h = vr::<M>("sample_period");
     let mut inst = Instance::<M>::in_process("h");
     let refused = inst
         .set(BaseType::Real, &[h], |_| Value::Real(1e-12))
@@ -177,14 +172,14 @@ fn an_initialisation_whose_outputs_are_not_finite_is_refused() {
     // corrected value lets the same instance go on.
     use actuator_fmus::models::HydraulicPowerUnit as U;
     let mut inst = Instance::<U>::in_process("inf");
-    set_real(&mut inst, by_name::<U>("pump_flow"), 1e300);
+    set_real(&mut inst, vr::<U>("pump_flow"), 1e300);
     inst.enter_initialization_mode().unwrap();
     let e = inst.exit_initialization_mode().expect_err("p_s overflows");
     let text = format!("{e:?}");
     assert!(text.contains("output supply_pressure is inf"), "{text}");
-    set_real(&mut inst, by_name::<U>("pump_flow"), 1e-3);
+    set_real(&mut inst, vr::<U>("pump_flow"), 1e-3);
     inst.exit_initialization_mode().unwrap();
-    let p = f64::from_bits(read(&mut inst, &[by_name::<U>("supply_pressure")])[0]);
+    let p = f64::from_bits(read(&mut inst, &[vr::<U>("supply_pressure")])[0]);
     assert!(p.is_finite() && p > 1e5, "{p}");
 }
 
@@ -195,7 +190,7 @@ fn a_parameter_set_after_a_read_is_tuned_for_not_answered_from_the_last_tuning()
     // gain changes the plant: the gains are those a fresh instance tunes.
     use actuator_fmus::models::HydraulicForceController as C;
     let gains = reals::<C>(|c| c == Causality::CalculatedParameter);
-    let c = by_name::<C>("compensation_gain");
+    let c = vr::<C>("compensation_gain");
     let tuned = |read_first: bool, gain: f64| {
         let mut inst = Instance::<C>::in_process("tune");
         inst.enter_initialization_mode().unwrap();

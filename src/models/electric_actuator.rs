@@ -137,8 +137,7 @@ impl FmuModel for ElectricActuator {
     }
 
     fn set_tolerance(&mut self, relative: f64) {
-        // Tighter than 1e-12 is below rounding; looser than 1e-3 is not a simulation.
-        self.rtol = relative.clamp(1e-12, 1e-3);
+        self.rtol = solver::master_rtol(relative);
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {

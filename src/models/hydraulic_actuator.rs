@@ -177,8 +177,7 @@ impl FmuModel for HydraulicActuator {
     }
 
     fn set_tolerance(&mut self, relative: f64) {
-        // Tighter than 1e-12 is below rounding; looser than 1e-3 is not a simulation.
-        self.rtol = relative.clamp(1e-12, 1e-3);
+        self.rtol = solver::master_rtol(relative);
     }
 
     /// Dormand–Prince 5(4); with friction, whose F_C / v_Coul damping makes

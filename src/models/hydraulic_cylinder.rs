@@ -164,7 +164,7 @@ impl FmuModel for HydraulicCylinder {
     }
 
     fn set_tolerance(&mut self, relative: f64) {
-        self.rtol = relative.clamp(1e-12, 1e-3);
+        self.rtol = solver::master_rtol(relative);
     }
 
     /// Dormand–Prince 5(4) on the valve and chamber states, with the rod

@@ -31,6 +31,13 @@ pub struct Tolerances<const N: usize> {
     pub max_steps: usize,
 }
 
+/// A master's relative tolerance (fmi2SetupExperiment) as the models
+/// take it: tighter than 1e-12 is below rounding, looser than 1e-3 is not
+/// a simulation.
+pub fn master_rtol(relative: f64) -> f64 {
+    relative.clamp(1e-12, 1e-3)
+}
+
 impl<const N: usize> Tolerances<N> {
     /// These tolerances moved to relative tolerance `rtol` (0 = unchanged),
     /// absolute tolerances scaled in proportion.

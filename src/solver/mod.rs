@@ -8,4 +8,4 @@ pub mod rosenbrock;
 mod step_size;
 pub mod zoh;
 
-pub use dopri5::{integrate, SolverError, StepControl, Tolerances};
+pub use dopri5::{integrate, master_rtol, SolverError, StepControl, Tolerances};

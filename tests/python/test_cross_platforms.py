@@ -99,6 +99,19 @@ def member(platform, name):
     return f"binaries/{platform}/{name}.{ext}"
 
 
+def cross_binary(name, platform):
+    """The bytes of `name`'s `platform` binary in its archive; a failure if
+    it is missing although the toolchain is installed, else a skip."""
+    with zipfile.ZipFile(archive(name)) as z:
+        if member(platform, name) in z.namelist():
+            return z.read(member(platform, name))
+    why = toolchain_missing(platform)
+    if why is None:
+        pytest.fail(f"{archive(name)} has no {member(platform, name)} although the {platform} "
+                    "toolchain is installed: did scripts/cross.sh fail in scripts/build.sh?")
+    pytest.skip(why)
+
+
 def toolchain_missing(platform):
     """Why scripts/cross.sh cannot build `platform` here, or None."""
     if os.environ.get("CROSS") == "0":
@@ -311,14 +324,7 @@ def test_linux64_scenario(name, linux64_runs):
 @pytest.mark.parametrize("platform", CROSS_PLATFORMS)
 @pytest.mark.parametrize("name", FMUS)
 def test_cross_binary_matches_linux64(name, platform, runners, linux64_runs, tmp_path):
-    with zipfile.ZipFile(archive(name)) as z:
-        has = member(platform, name) in z.namelist()
-    if not has:
-        why = toolchain_missing(platform)
-        if why is None:
-            pytest.fail(f"{archive(name)} has no {member(platform, name)} although the {platform} "
-                        "toolchain is installed: did scripts/cross.sh fail in scripts/build.sh?")
-        pytest.skip(why)
+    cross_binary(name, platform)
     runner = runners[platform]
     if isinstance(runner, str):
         pytest.skip(f"{platform}: {runner}")
@@ -383,14 +389,8 @@ def objdump_pe(path):
 
 @pytest.mark.parametrize("name", FMUS)
 def test_dll_exports_and_imports(name, tmp_path):
-    with zipfile.ZipFile(archive(name)) as z:
-        if member("win64", name) not in z.namelist():
-            why = toolchain_missing("win64")
-            if why is None:
-                pytest.fail(f"{archive(name)} has no win64 DLL although the toolchain is installed")
-            pytest.skip(why)
-        dll = tmp_path / f"{name}.dll"
-        dll.write_bytes(z.read(member("win64", name)))
+    dll = tmp_path / f"{name}.dll"
+    dll.write_bytes(cross_binary(name, "win64"))
     if not shutil.which("x86_64-w64-mingw32-objdump"):
         pytest.skip("x86_64-w64-mingw32-objdump is not installed (scripts/setup.sh)")
     exports, imports = objdump_pe(dll)
@@ -404,15 +404,8 @@ def test_dll_exports_and_imports(name, tmp_path):
 
 @pytest.mark.parametrize("name", FMUS)
 def test_aarch64_needs_only_system_libraries(name, tmp_path):
-    with zipfile.ZipFile(archive(name)) as z:
-        if member("aarch64-linux", name) not in z.namelist():
-            why = toolchain_missing("aarch64-linux")
-            if why is None:
-                pytest.fail(f"{archive(name)} has no aarch64-linux binary although the toolchain "
-                            "is installed")
-            pytest.skip(why)
-        so = tmp_path / f"{name}.so"
-        so.write_bytes(z.read(member("aarch64-linux", name)))
+    so = tmp_path / f"{name}.so"
+    so.write_bytes(cross_binary(name, "aarch64-linux"))
     readelf = shutil.which("aarch64-linux-gnu-readelf") or shutil.which("readelf")
     if not readelf:
         pytest.skip("no readelf")

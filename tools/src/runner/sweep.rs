@@ -595,15 +595,29 @@ impl Output {
     }
 }
 
-fn row_text(job: &Job, index: usize, result: &Result<Vec<f64>>) -> Vec<String> {
-    let d = &job.designs;
+/// `design` and the varied variables: the list's header, the first
+/// columns of the sweep's.
+fn design_header(designs: &Designs) -> Vec<String> {
+    let mut header = vec!["design".to_string()];
+    header.extend(designs.columns.iter().map(|c| c.path.clone()));
+    header
+}
+
+/// Design `index` and its varied values, as `design_header` names them.
+fn design_cells(designs: &Designs, index: usize) -> Vec<String> {
     let mut row = vec![index.to_string()];
     row.extend(
-        d.columns
+        designs
+            .columns
             .iter()
-            .zip(&d.rows[index])
+            .zip(&designs.rows[index])
             .map(|(c, v)| designs::value_text(&c.var, v)),
     );
+    row
+}
+
+fn row_text(job: &Job, index: usize, result: &Result<Vec<f64>>) -> Vec<String> {
+    let mut row = design_cells(&job.designs, index);
     match result {
         Ok(values) => {
             row.extend(values.iter().map(|v| fmi2_export::format_real(*v)));
@@ -813,8 +827,7 @@ fn report(
 
 /// The CSV header: design, the varied variables, the metrics, error.
 fn header(job: &Job) -> Vec<String> {
-    let mut header = vec!["design".to_string()];
-    header.extend(job.designs.columns.iter().map(|c| c.path.clone()));
+    let mut header = design_header(&job.designs);
     header.extend(job.metrics.iter().map(|m| m.name.clone()));
     header.push("error".into());
     header
@@ -823,19 +836,9 @@ fn header(job: &Job) -> Vec<String> {
 /// `--list`: the design list of `range` (design index and varied values).
 fn list(args: &SweepArgs, designs: &Designs, range: std::ops::Range<usize>) -> Result<()> {
     let mut csv = csv::Writer::from_writer(open_output(&args.out)?);
-    let mut header = vec!["design".to_string()];
-    header.extend(designs.columns.iter().map(|c| c.path.clone()));
-    csv.write_record(&header)?;
+    csv.write_record(design_header(designs))?;
     for d in range.clone() {
-        let mut row = vec![d.to_string()];
-        row.extend(
-            designs
-                .columns
-                .iter()
-                .zip(&designs.rows[d])
-                .map(|(c, v)| designs::value_text(&c.var, v)),
-        );
-        csv.write_record(&row)?;
+        csv.write_record(design_cells(designs, d))?;
     }
     csv.flush()?;
     // How the list splits into levels of the outermost variable.
