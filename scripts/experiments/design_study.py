@@ -36,6 +36,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from report_figure import save as save_figure
+
 SIZES = {"full": (40, 30), "small": (8, 6)}
 
 
@@ -142,7 +144,7 @@ def main(argv=None):
         lines += [line, f"  command: {res['command']}", f"  runner: {res['summary']}"]
         print(line, flush=True)
     fig.tight_layout()
-    fig.savefig(out / "design_study.png", dpi=110)
+    save_figure(fig, out / "design_study.png", dpi=110)
     plt.close(fig)
     (out / "design_study.txt").write_text("\n".join(lines) + "\n")
 

@@ -12,6 +12,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from fmpy import simulate_fmu
 
+from report_figure import save as save_figure
+
 
 def stiffness_map(fmu: str, n: int = 41):
     xs = np.linspace(0.0, 0.08, n)
@@ -40,7 +42,7 @@ def main(fmu: str, out: str) -> None:
     i = int(np.argmin(k))
     ax.annotate(f"min {k[i]:.3g} N/m", (xs[i] * 1e3, k[i]), textcoords="offset points", xytext=(0, 15), ha="center")
     fig.tight_layout()
-    fig.savefig(out_dir / "e1_stiffness.png", dpi=120)
+    save_figure(fig, out_dir / "e1_stiffness.png", dpi=120)
     ok = 0.85e7 <= k.min() <= 0.95e7 and k[0] > k[i] and k[-1] > k[i]
     print(f"E1: minimum stiffness {k.min():.4g} N/m at x = {xs[i] * 1e3:.1f} mm: "
           f"{'criterion holds' if ok else 'CRITERION FAILS'}")

@@ -31,6 +31,8 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
+from report_figure import save as save_figure
+
 # Documented defaults, for the closed forms printed beside the measurements.
 D_P, D_R = 0.016, 0.010
 A_A = math.pi * D_P ** 2 / 4
@@ -193,7 +195,12 @@ def main(fmu_path: str, out: str) -> None:
     law = math.sqrt(2 * math.e) * (fb - fc) * np.exp(-(v / (math.sqrt(2) * vb)) ** 2) * v / (math.sqrt(2) * vb) \
         + fc * np.tanh(v / (vb / 10))
     ax.plot(v * 1e3, law, "k--", lw=0.8, label="the documented law")
-    ax.set(xlabel="velocity [mm/s]", ylabel="friction force [N]", title="Stribeck curve (F_C 50 N, F_brk 80 N)")
+    # The title gives the levels the curve shows: the set F_C and F_brk plus the seal friction
+    # f_p (p_a + p_b) at the ramp's median chamber pressures.
+    ax.set(xlabel="velocity [mm/s]", ylabel="friction force [N]",
+           title=f"Stribeck curve: peak F_brk + seal = {fb:.0f} N, F_C + seal = {fc:.0f} N\n"
+                 f"(F_brk {fr_params['breakaway_friction']:.0f} N, F_C {fr_params['coulomb_friction']:.0f} N, "
+                 f"seal f_p (p_a + p_b) = {seal:.0f} N)")
     ax.legend(fontsize=8)
     ax = axes[1, 1]
     ax.plot(rl[:, 2] * 6e4, rl[:, 1] / 1e5, "o-", ms=3, label="FMU: dead-headed chamber")
@@ -206,12 +213,12 @@ def main(fmu_path: str, out: str) -> None:
     for (eps, p_b), k in st:
         ax.plot(xs * 1e3, k / 1e6, "-" if eps == 0 else "--",
                 label=f"air {eps * 100:g} %, p_b {p_b / 1e5:.0f} bar, p_a = alpha p_b")
-    ax.set(xlabel="piston position [mm]", ylabel="hydraulic stiffness [N/mm]", title="Stiffness over the stroke")
+    ax.set(xlabel="piston position [mm]", ylabel="hydraulic stiffness [MN/m]", title="Stiffness over the stroke")
     ax.legend(fontsize=8)
     for a in axes.flat:
         a.grid(True, alpha=0.4)
     fig.tight_layout()
-    fig.savefig(out_dir / "hydraulic_characterisation.png", dpi=110)
+    save_figure(fig, out_dir / "hydraulic_characterisation.png", dpi=110)
 
     # Summary, each beside the closed form the documentation gives.
     q_null = 2 * K_V * 0.02 * math.sqrt(P_S / 2)
@@ -227,6 +234,9 @@ def main(fmu_path: str, out: str) -> None:
     print(f"characterisation: pressure gain at null, underlap 0.02: {gain:.4g} Pa per unit command between "
           f"u = +-{du:g} (orifice balance {secant:.4g}; linearised at null 2 p_s / x_u = {2 * P_S / 0.02:.4g})")
     print(f"characterisation: rated extending flow at u = 1, no load: {fg[0][1][-1, 1] * 6e4:.3f} l/min")
+    seal = fr_params["friction_pressure_coefficient"] * (np.median(fr[:, 3]) + np.median(fr[:, 4]))
+    print(f"characterisation: Stribeck peak {np.abs(fr[:, 2]).max():.1f} N: breakaway_friction "
+          f"{fr_params['breakaway_friction']:g} N plus seal friction f_p (p_a + p_b) = {seal:.1f} N")
     print(f"characterisation: relief at u = 1: {rl[-1, 1] / 1e5:.2f} bar passing {rl[-1, 2] * 6e4:.3f} l/min "
           f"(p_cr + Q/K_r = {(p_cr + rl[-1, 2] / k_r) / 1e5:.2f} bar)")
     print(f"characterisation: minimum stiffness {stiff[(0.0, 8e6)][i0]:.4g} N/m at {xs[i0] * 1e3:.1f} mm (pure oil), "

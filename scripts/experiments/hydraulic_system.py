@@ -32,6 +32,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
 from cosim import step_metrics  # noqa: E402
+from report_figure import save as save_figure  # noqa: E402
 
 SMALL_ACCUMULATOR = 5e-5  # m3: 0.05 l, a tenth of the default
 SMALL_PUMP = 3.3333e-5  # m3/s: 2 l/min
@@ -149,7 +150,7 @@ def figure(c: dict, r: dict, out: Path) -> None:
     for a in ax.flat:
         a.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out / "hydraulic_system.png", dpi=110)
+    save_figure(fig, out / "hydraulic_system.png", dpi=110)
     plt.close(fig)
 
 

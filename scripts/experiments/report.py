@@ -176,18 +176,50 @@ DESIGN_STUDY = {
     "data": ["design_study_e2.csv", "design_study_sea.csv"],
 }
 
-# Not an experiment of the papers either: HydraulicActuator's datasheet curves
-# (scripts/experiments/hydraulic_characterisation.py), shown when its files are there.
-CHARACTERISATION = {
-    "figure": "hydraulic_characterisation.png",
-    "data": ["hydraulic_characterisation.csv"],
-}
-
-# Nor is the hydraulic system kit (scripts/experiments/hydraulic_system.py).
-HYDRAULIC_SYSTEM = {
-    "figure": "hydraulic_system.png",
-    "data": ["hydraulic_system.csv"],
-}
+# Sections that are not experiments of the papers, shown after E1-E8 in this
+# order when their figure is there. Adding one is one entry here: its script
+# (run by run_all.sh) writes the figures and data into the report folder and
+# prints its summary lines starting with `prefix`, which run_all.sh keeps in
+# criteria.txt and the section shows. `intro` is HTML.
+SECTIONS = [
+    {
+        # HydraulicActuator's datasheet curves (scripts/experiments/hydraulic_characterisation.py).
+        "id": "hydraulic-characterisation",
+        "title": "HydraulicActuator for hydraulics engineers: datasheet curves",
+        "how": "co-simulated",
+        "intro": (
+            '<p>The curves a servo-valve datasheet or a Simscape block page shows, each computed by co-simulating\n'
+            '<code>dist/HydraulicActuator.fmu</code> with fmpy, defaults unless stated (docs/model-reference.md, HydraulicActuator).\n'
+            'Flow gain: steady flow into the cylinder versus valve command, free piston, against 0, 500 and 1000 N. Pressure gain and\n'
+            'internal leakage: the piston held (ports blocked), load pressure p<sub>a</sub> - p<sub>b</sub> and supply flow versus\n'
+            'command, critically centred and with underlap 0.005 and 0.02. Stribeck curve: friction force versus velocity along a slow\n'
+            'command ramp through zero (underlap 0.5, the hydraulic force at null balanced), beside the documented law. Relief\n'
+            "characteristic: a dead-headed chamber's pressure versus the flow its relief valve passes, beside p<sub>cr</sub> + Q/K<sub>r</sub>.\n"
+            'Stiffness over the stroke: pure oil and 1 % entrained air, at the default start pressures and at p<sub>b</sub> = 10 bar.</p>'),
+        "figures": [("hydraulic_characterisation.png", "HydraulicActuator characterisation")],
+        "data": ["hydraulic_characterisation.csv"],
+        "prefix": "characterisation:",
+    },
+    {
+        # The hydraulic system kit (scripts/experiments/hydraulic_system.py).
+        "id": "hydraulic-system",
+        "title": "A hydraulic system kit: rod port, load mass, power unit",
+        "how": "actuator-fmus run",
+        "intro": (
+            '<p>Left: <code>dist/CylinderOnLoad.ssp</code>, the E2 force step with the plant split into a\n'
+            '<code>HydraulicCylinder</code> whose rod port drives a <code>LoadMass</code>, against\n'
+            '<code>dist/HydraulicForceLoop.ssp</code> (HydraulicActuator, the same equations as one system), both Gauss-Seidel;\n'
+            "the difference is the coupling's one-step lag and halves with the step. Middle: <code>dist/HydraulicForceLoopOnPowerUnit.ssp</code>,\n"
+            'the E2 step supplied by a <code>HydraulicPowerUnit</code> (defaults: 10 l/min pump, relief at 160 bar, 0.5 l accumulator\n'
+            'precharged to 100 bar) and with a 0.05 l accumulator, beside the ideal 160 bar supply; the pump delivers more than the\n'
+            'valve draws, so the relief valve sets the pressure and the accumulator does not matter. Right: a 1 kN step on a 2 l/min\n'
+            'pump (the valve draws up to 4.7 l/min at full opening): the accumulator makes up the difference while the piston moves,\n'
+            'the supply pressure sags, and it recovers once the piston stands at the end stop.</p>'),
+        "figures": [("hydraulic_system.png", "Hydraulic system kit")],
+        "data": ["hydraulic_system.csv"],
+        "prefix": "system:",
+    },
+]
 
 LINE = re.compile(r"^(E[1-8])\b")
 
@@ -211,16 +243,31 @@ def parse_criteria(text: str) -> dict[str, list[dict]]:
     return out
 
 
-def verdict(entries: list[dict]) -> str:
-    """holds / partly / FAILS / missing for one experiment's criterion lines."""
+def verdict(entries: list[dict]) -> tuple[str, str]:
+    """(verdict, reason) for one experiment: the worst of its own lines.
+
+    FAILS when a criterion line says so; partly when a criterion line does
+    not say it holds, or a note says the paper DIFFERS; holds when every
+    criterion line holds and no note differs; missing without a criterion
+    line. The reason is the first line that sets a verdict worse than holds."""
     lines = [e["line"] for e in entries if not e["note"]]
+    notes = [e["line"] for e in entries if e["note"]]
     if not lines:
-        return "missing"
-    if any("FAILS" in l or "fails" in l for l in lines):
-        return "FAILS"
-    if all(re.search(r"\bholds\b", l) for l in lines):
-        return "holds"
-    return "partly"
+        return "missing", "no criterion line was printed"
+    failing = [l for l in lines if re.search(r"\bfails\b", l, re.IGNORECASE)]
+    if failing:
+        return "FAILS", failing[0]
+    partial = [l for l in lines if not re.search(r"\bholds\b", l)] + [n for n in notes if "DIFFERS" in n]
+    if partial:
+        return "partly", partial[0]
+    return "holds", ""
+
+
+def badge(entries: list[dict]) -> str:
+    """The verdict badge, with the line that made it worse than holds beside it."""
+    v, reason = verdict(entries)
+    why = f' <span class="reason">{html.escape(reason)}</span>' if reason else ""
+    return f'<span class="badge {v}">{v}</span>{why}'
 
 
 def table1_html(report: Path) -> str:
@@ -259,6 +306,7 @@ table.summary{border-collapse:collapse;margin:12px 0} table.summary td,table.sum
 .badge{display:inline-block;padding:1px 9px;border-radius:10px;font-weight:600;font-size:90%}
 .holds{background:#d7f2d7;color:#185c18} .partly{background:#fbeec2;color:#6b5300}
 .FAILS,.missing{background:#f8d2d2;color:#7a1010}
+.reason{font-size:60%;font-weight:400;color:#555;margin-left:8px}
 .pair{display:grid;grid-template-columns:minmax(260px,1fr) 2.2fr;gap:24px;align-items:start}
 .paperbox{background:#f5f6fa;border-left:4px solid #8892b0;padding:10px 14px}
 .paperbox q{font-style:italic}
@@ -272,11 +320,17 @@ ul.data{margin:4px 0 0 0;padding-left:18px;font-size:90%}
 """
 
 # Counts the figures the browser could not decode, for tests/python/test_report.py
-# (headless Chromium --dump-dom) and for a reader who opens the page.
+# (headless Chromium --dump-dom) and for a reader who opens the page, and
+# marks each figure with the width it is shown at (the test scales the
+# legend font sizes report_figure.py stored in the PNG by it).
 IMG_CHECK = """
 <script>
 window.addEventListener("load", function () {
   var imgs = Array.prototype.slice.call(document.images);
+  imgs.forEach(function (i) {
+    i.setAttribute("data-shown-width", i.getBoundingClientRect().width);
+    i.setAttribute("data-natural-width", i.naturalWidth);
+  });
   var broken = imgs.filter(function (i) { return !(i.complete && i.naturalWidth > 0); });
   var s = document.getElementById("img-status");
   s.setAttribute("data-total", imgs.length);
@@ -291,7 +345,6 @@ window.addEventListener("load", function () {
 
 def section(exp: dict, report: Path, criteria: dict[str, list[dict]]) -> str:
     entries = criteria.get(exp["id"], [])
-    v = verdict(entries)
     figs = []
     for png, caption in exp["figures"]:
         if (report / png).exists():
@@ -306,7 +359,7 @@ def section(exp: dict, report: Path, criteria: dict[str, list[dict]]) -> str:
     table = table1_html(report) if exp.get("table1") and (report / "e5_table1.csv").exists() else ""
     return f"""
 <section id="{exp['id']}">
-<h2>{exp['id']}: {exp['title']} <span class="small">({exp['paper']})</span> <span class="badge {v}">{v}</span></h2>
+<h2>{exp['id']}: {exp['title']} <span class="small">({exp['paper']})</span> {badge(entries)}</h2>
 <div class="pair">
  <div>
   <div class="paperbox"><b>The paper ({exp['paper']})</b><br><span class="small">{exp['seed']}</span>
@@ -346,56 +399,24 @@ controller's load model stays at 50 kg). Right: SEA loop, overshoot of the 0.1 r
 </section>"""
 
 
-def characterisation_html(report: Path) -> str:
-    c = CHARACTERISATION
-    if not (report / c["figure"]).exists():
+def extra_section_html(sec: dict, report: Path) -> str:
+    """One entry of SECTIONS: intro, figures, data links and its summary lines."""
+    if not any((report / png).exists() for png, _ in sec["figures"]):
         return ""
     crit = report / "criteria.txt"
-    lines = [l for l in (crit.read_text() if crit.exists() else "").splitlines() if l.startswith("characterisation:")]
-    data = "".join(f'<li><a href="{f}">{f}</a></li>' for f in c["data"] if (report / f).exists())
+    lines = [l for l in (crit.read_text() if crit.exists() else "").splitlines() if l.startswith(sec["prefix"])]
+    figs = "".join(f'<figure><a href="{png}"><img src="{png}" alt="{html.escape(caption)}"></a>'
+                   f"<figcaption>{html.escape(caption)} (<code>{png}</code>)</figcaption></figure>"
+                   for png, caption in sec["figures"] if (report / png).exists())
+    data = "".join(f'<li><a href="{f}">{f}</a></li>' for f in sec["data"] if (report / f).exists())
     return f"""
-<section id="hydraulic-characterisation">
-<h2>HydraulicActuator for hydraulics engineers: datasheet curves <span class="small">(co-simulated)</span></h2>
-<p>The curves a servo-valve datasheet or a Simscape block page shows, each computed by co-simulating
-<code>dist/HydraulicActuator.fmu</code> with fmpy, defaults unless stated (docs/model-reference.md, HydraulicActuator).
-Flow gain: steady flow into the cylinder versus valve command, free piston, against 0, 500 and 1000 N. Pressure gain and
-internal leakage: the piston held (ports blocked), load pressure p<sub>a</sub> - p<sub>b</sub> and supply flow versus
-command, critically centred and with underlap 0.005 and 0.02. Stribeck curve: friction force versus velocity along a slow
-command ramp through zero (underlap 0.5, the hydraulic force at null balanced), beside the documented law. Relief
-characteristic: a dead-headed chamber's pressure versus the flow its relief valve passes, beside p<sub>cr</sub> + Q/K<sub>r</sub>.
-Stiffness over the stroke: pure oil and 1 % entrained air, at the default start pressures and at p<sub>b</sub> = 10 bar.</p>
-<figure><a href="{c['figure']}"><img src="{c['figure']}" alt="HydraulicActuator characterisation"></a>
-<figcaption>HydraulicActuator characterisation (<code>{c['figure']}</code>)</figcaption></figure>
+<section id="{sec['id']}">
+<h2>{sec['title']} <span class="small">({sec['how']})</span></h2>
+{sec['intro']}
+{figs}
 <p><b>Data</b></p><ul class="data">{data}</ul>
 <pre class="crit">{html.escape(chr(10).join(lines))}</pre>
 </section>"""
-
-
-def hydraulic_system_html(report: Path) -> str:
-    s = HYDRAULIC_SYSTEM
-    if not (report / s["figure"]).exists():
-        return ""
-    crit = report / "criteria.txt"
-    lines = [l for l in (crit.read_text() if crit.exists() else "").splitlines() if l.startswith("system:")]
-    data = "".join(f'<li><a href="{f}">{f}</a></li>' for f in s["data"] if (report / f).exists())
-    return f"""
-<section id="hydraulic-system">
-<h2>A hydraulic system kit: rod port, load mass, power unit <span class="small">(actuator-fmus run)</span></h2>
-<p>Left: <code>dist/CylinderOnLoad.ssp</code>, the E2 force step with the plant split into a
-<code>HydraulicCylinder</code> whose rod port drives a <code>LoadMass</code>, against
-<code>dist/HydraulicForceLoop.ssp</code> (HydraulicActuator, the same equations as one system), both Gauss-Seidel;
-the difference is the coupling's one-step lag and halves with the step. Middle: <code>dist/HydraulicForceLoopOnPowerUnit.ssp</code>,
-the E2 step supplied by a <code>HydraulicPowerUnit</code> (defaults: 10 l/min pump, relief at 160 bar, 0.5 l accumulator
-precharged to 100 bar) and with a 0.05 l accumulator, beside the ideal 160 bar supply; the pump delivers more than the
-valve draws, so the relief valve sets the pressure and the accumulator does not matter. Right: a 1 kN step on a 2 l/min
-pump (the valve draws up to 4.7 l/min at full opening): the accumulator makes up the difference while the piston moves,
-the supply pressure sags, and it recovers once the piston stands at the end stop.</p>
-<figure><a href="{s['figure']}"><img src="{s['figure']}" alt="hydraulic system kit"></a>
-<figcaption>Hydraulic system kit (<code>{s['figure']}</code>)</figcaption></figure>
-<p><b>Data</b></p><ul class="data">{data}</ul>
-<pre class="crit">{html.escape(chr(10).join(lines))}</pre>
-</section>"""
-
 
 def main(report_dir: str = "report") -> Path:
     report = Path(report_dir)
@@ -403,10 +424,10 @@ def main(report_dir: str = "report") -> Path:
     criteria = parse_criteria(crit_file.read_text() if crit_file.exists() else "")
     rows = "".join(
         f'<tr><td><a href="#{e["id"]}">{e["id"]}</a></td><td>{e["title"]}</td><td>{e["paper"]}</td>'
-        f'<td><span class="badge {verdict(criteria.get(e["id"], []))}">{verdict(criteria.get(e["id"], []))}</span></td></tr>'
+        f'<td>{badge(criteria.get(e["id"], []))}</td></tr>'
         for e in EXPERIMENTS)
     referenced = ({png for e in EXPERIMENTS for png, _ in e["figures"]} | {DESIGN_STUDY["figure"]}
-                  | {CHARACTERISATION["figure"]} | {HYDRAULIC_SYSTEM["figure"]})
+                  | {png for sec in SECTIONS for png, _ in sec["figures"]})
     extra = sorted(p.name for p in report.glob("*.png") if p.name not in referenced)
     extra_html = "" if not extra else "<h2>Other figures</h2>" + "".join(
         f'<figure><img src="{p}" alt="{p}"><figcaption>{p}</figcaption></figure>' for p in extra)
@@ -423,12 +444,12 @@ in words with the numbers they print. <span id="img-status">figure check runs wh
 <p>{SEED000}<br>{SEED002}</p>
 <table class="summary"><tr><th>experiment</th><th>what</th><th>paper</th><th>criterion</th></tr>{rows}</table>
 <p class="small">Verdicts are parsed from <a href="criteria.txt">criteria.txt</a>, the lines the experiment scripts
-print: <i>holds</i> when every criterion line of the experiment says it holds, <i>partly</i> otherwise, <i>FAILS</i>
-when one says so. Notes (<q>E7 note</q>) compare with the paper's text beyond the acceptance criterion.</p>
+print, and each is the worst of its own lines: <i>FAILS</i> when a criterion line says so, <i>partly</i> when a
+criterion line does not hold or a note (<q>E7 note</q>, comparing with the paper's text beyond the acceptance
+criterion) says DIFFERS, <i>holds</i> only when every line holds; the line that made a verdict worse is beside it.</p>
 {''.join(section(e, report, criteria) for e in EXPERIMENTS)}
 {design_study_html(report)}
-{characterisation_html(report)}
-{hydraulic_system_html(report)}
+{''.join(extra_section_html(sec, report) for sec in SECTIONS)}
 {extra_html}
 {IMG_CHECK}
 </body></html>
@@ -436,7 +457,7 @@ when one says so. Notes (<q>E7 note</q>) compare with the paper's text beyond th
     out = report / "index.html"
     out.write_text(page)
     print(f"report: wrote {out} ({len(EXPERIMENTS)} experiments, "
-          + ", ".join(f"{e['id']} {verdict(criteria.get(e['id'], []))}" for e in EXPERIMENTS) + ")")
+          + ", ".join(f"{e['id']} {verdict(criteria.get(e['id'], []))[0]}" for e in EXPERIMENTS) + ")")
     return out
 
 

@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from cosim import sea_loop, step_input, step_metrics
+from report_figure import save as save_figure
 
 T_STEP, AMP, H = 0.05, 0.1, 1e-4
 
@@ -54,7 +55,7 @@ def step_figure(dist, out, name, title, cases):
     ax.grid(True)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(out / f"{name}.png", dpi=120)
+    save_figure(fig, out / f"{name}.png", dpi=120)
     plt.close(fig)
     write_csv(out / f"{name}.csv", cols)
     return rows
@@ -122,7 +123,7 @@ def main(dist, out_dir):
     a2.grid(True)
     a2.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "e8_ball_drop.png", dpi=120)
+    save_figure(fig, out / "e8_ball_drop.png", dpi=120)
     plt.close(fig)
     peak = np.max(np.abs(q))
     settled = t[np.nonzero(np.abs(q) > 0.05 * peak)[0][-1]] - t0
@@ -130,6 +131,11 @@ def main(dist, out_dir):
     print(f"E8 (returns to the reference within about 0.3 s): {'holds' if ok else 'FAILS'}: "
           f"impulse {impulse:.3f} N.m.s, peak deviation {peak:.2f} deg (paper: about 2.5 deg), "
           f"within 5 % of the peak {settled * 1e3:.0f} ms after impact")
+    # The paper's only printed amplitude; "around" read as within 20 %.
+    print(f"E8 note (Fig. 10 text: maximum angle deviation around 2.5 deg): ours {peak:.2f} deg, "
+          f"{peak / 2.5 - 1:+.0%} from the paper's -> {'matches' if abs(peak / 2.5 - 1) <= 0.2 else 'DIFFERS'} "
+          f"(the paper gives only the 20 cm drop height; the {m_ball:g} kg ball, its {arm:g} m lever arm and the "
+          f"{contact * 1e3:g} ms inelastic contact are our assumptions)")
 
 
 if __name__ == "__main__":

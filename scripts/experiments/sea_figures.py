@@ -18,6 +18,8 @@ import matplotlib.patches
 import matplotlib.pyplot as plt
 import numpy as np
 
+from report_figure import save as save_figure
+
 # Fig. 7 load scenarios [kg.m2]: the SEA's own joint inertia, a
 # 0.05 kg.m2 link and a heavy link; their I_j w lines cross K_q/w at 23, 12, 6 Hz.
 LOADS = [0.014, 0.05, 0.2]
@@ -115,7 +117,7 @@ def e5_table1(t: dict, out: Path) -> None:
                matplotlib.patches.Patch(color="#eeeeee", label="paper (printed)")]
     ax.legend(handles=handles, loc="lower center", ncol=3, fontsize=8, bbox_to_anchor=(0.5, -0.12))
     fig.tight_layout()
-    fig.savefig(out / "e5_table1.png", dpi=120)
+    save_figure(fig, out / "e5_table1.png", dpi=120)
     plt.close(fig)
     print(f"E5: gains within {100 * worst_gain:.2f} % of Table I / Fig. 6 (limit 1 %), phase margins "
           f"within {worst_pm:.2f} deg (limit 0.5 deg): {ok(gains_ok and pm_ok)}")
@@ -136,7 +138,7 @@ def e6_gain_scale(g: dict, out: Path) -> None:
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
-    fig.savefig(out / "e6_gain_scale.png", dpi=120)
+    save_figure(fig, out / "e6_gain_scale.png", dpi=120)
     plt.close(fig)
     above = gs > 1.0
     rise, over = g["rise_time_10_90_s"], g["overshoot_percent"]
@@ -169,7 +171,7 @@ def e6_delays(d: dict, out: Path) -> None:
     ax.set_ylim(min(0.0, np.min(c)) - 5.0, 1.45 * np.max(a))
     ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
-    fig.savefig(out / "e6_delays.png", dpi=120)
+    save_figure(fig, out / "e6_delays.png", dpi=120)
     plt.close(fig)
     more = c < b
     where = ", ".join(f"{v:g}" for v in f_n[more]) or "none"
@@ -215,7 +217,7 @@ def fig8_bode(b: dict, out: Path) -> None:
                  "simulation only: 50/100 Hz filters, 0.5 ms delays", fontsize=10)
     ap.set_xlim(f[0], f[-1])
     fig.tight_layout()
-    fig.savefig(out / "fig8_bode.png", dpi=120)
+    save_figure(fig, out / "fig8_bode.png", dpi=120)
     plt.close(fig)
     rising = all(y > x for x, y in zip(bws, bws[1:]))
     print("E6 (Fig. 8): -3 dB bandwidth " + ", ".join(f"{bw:.1f}" for bw in bws) +
@@ -252,7 +254,7 @@ def impedance_figure(z: dict, path: Path, panels, title: str, show_s21: bool = T
         ap.set_xlim(f[0], f[-1])
     fig.suptitle(title, fontsize=11)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)
 
 
@@ -322,7 +324,7 @@ def e7_impedance_load(z: dict, out: Path) -> None:
     fig.suptitle("E7: effect of load inertia on the SEA impedance, Z_l = Z + I_j s, f_n = 30 Hz (seed 002 Fig. 7)",
                  fontsize=11)
     fig.tight_layout()
-    fig.savefig(out / "e7_impedance_load.png", dpi=120)
+    save_figure(fig, out / "e7_impedance_load.png", dpi=120)
     plt.close(fig)
     hi = len(f) - 1
     dev = [z[f"{c}_load{i:g}_mag"][hi] / z[f"load{i:g}_inertia_mag"][hi] - 1.0 for c in CASES for i in LOADS]

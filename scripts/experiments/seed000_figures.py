@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from cosim import force_step, step_metrics
+from report_figure import save as save_figure
 
 
 def settling_text(s):
@@ -43,7 +44,7 @@ def step_pair(dist, out, kind, amplitude, unit, name, title):
     a2.set_title("zoom: first 30 ms", fontsize=10)
     a1.legend(fontsize=7, loc="lower right")
     fig.tight_layout()
-    fig.savefig(out / f"{name}.png", dpi=120)
+    save_figure(fig, out / f"{name}.png", dpi=120)
     plt.close(fig)
     i_peak = int(np.argmax(unc[t < 0.05]))
     drop = unc[i_peak] - unc[i_peak:].min()
@@ -109,11 +110,11 @@ def main(binary, dist, out_dir):
     a2.set_ylim(0.8, 1.1)
     a2.set_xlabel("time [s]")
     a2.set_ylabel("torque [N.m]")
-    a2.set_title("E4: 1 N.m steps with the gains tuned for c = 1 (unstable from c = 6.66)", fontsize=9)
+    a2.set_title("E4: 1 N.m steps with the gains tuned for c = 1\n(unstable from c = 6.66)", fontsize=9)
     a2.grid(True)
     a2.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(out / "e4_fig8.png", dpi=120)
+    save_figure(fig, out / "e4_fig8.png", dpi=120)
     plt.close(fig)
     ok_steps = settle[1.0] < settle[0.8] and settle[1.0] < settle[1.2]
     print(f"E4 (under-compensation: both dominant poles left of the zero; over: one on each side; nominal fastest, "

@@ -28,7 +28,7 @@ with the Dask settings of QUIET (an idle cluster's own CPU would
 otherwise take about a tenth of a core from the sweep), unless --scheduler
 gives the address of a running scheduler, whose workers must see the
 runner (--runner, default target/release/actuator-fmus) and the system
-file at the paths given (README: "Sweeps on a Dask cluster").
+file at the paths given (docs/command-line.md: "Sweeps on a Dask cluster").
 """
 
 from __future__ import annotations

@@ -12,19 +12,35 @@ depend on an earlier main job. Then:
 * every experiment E1-E8 has a section with a verdict from criteria.txt;
 * headless Chromium (Debian's chromium) renders the page and every <img>
   decodes (naturalWidth > 0), counted by the page's own script into the DOM;
-  a copy with one PNG removed is reported broken, so the check can fail.
+  a copy with one PNG removed is reported broken, so the check can fail;
+* each badge is the worst of its own lines (a note that says DIFFERS makes
+  it "partly"), with the line that made it so beside it;
+* what a reader sees, screenshot-level: no text of any figure is cut off
+  by the figure's edge (the text boxes matplotlib drew, which
+  scripts/experiments/report_figure.py stores in each PNG, and no ink on the
+  PNG's outermost pixels), and every legend is at least 9 px high as the page
+  shows it in a 1400 px wide window (the legend font's pixels in the PNG
+  times the shown width over the PNG's width, from Chromium's layout).
 """
 
+import json
 import os
+import re
 import shutil
 import subprocess
+import sys
 import tempfile
 from pathlib import Path
 
+import numpy as np
 import pytest
 from lxml import html as lxml_html
+from PIL import Image
 
 from conftest import DIST, ROOT
+
+sys.path.insert(0, str(ROOT / "scripts" / "experiments"))
+import report as report_py  # noqa: E402
 
 # Seed 002 Table I (12-20 Hz) and the Fig. 6 caption (30 Hz), typed from the
 # paper independently of report.py: K_q, B_q, K_t, B_t, phase margin (deg).
@@ -39,6 +55,11 @@ PAPER = {
 COLUMNS = ["k_q", "b_q", "k_t", "b_t", "phase_margin_deg"]
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+WINDOW = (1400, 4000)  # a laptop screen's width; tall, so every figure is laid out
+MIN_LEGEND_PX = 9.0
+# The PNG text chunks scripts/experiments/report_figure.py writes.
+CUT_OFF_KEY = "actuator-fmus:text-cut-off"
+LEGEND_PX_KEY = "actuator-fmus:min-legend-font-px"
 
 
 @pytest.fixture(scope="session")
@@ -121,7 +142,8 @@ def render(index: Path) -> str:
         r = subprocess.run(
             [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
              "--disable-background-networking", "--disable-component-update", "--disable-sync",
-             f"--user-data-dir={profile}", "--virtual-time-budget=10000", "--dump-dom", index.as_uri()],
+             f"--user-data-dir={profile}", f"--window-size={WINDOW[0]},{WINDOW[1]}",
+             "--virtual-time-budget=10000", "--dump-dom", index.as_uri()],
             capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr[-3000:]
     return r.stdout
@@ -144,3 +166,82 @@ def test_the_report_renders_in_chromium_with_every_figure_loaded(report, tmp_pat
     (copy / "e8_ball_drop.png").unlink()
     total, broken, text = image_status(render(copy / "index.html"))
     assert broken == 1 and "e8_ball_drop.png" in text, text
+
+
+def figure_facts(png: Path) -> dict:
+    """The text chunks report_figure.save wrote into the PNG."""
+    text = Image.open(png).text
+    assert CUT_OFF_KEY in text and LEGEND_PX_KEY in text, f"{png.name}: not saved with report_figure.save"
+    return {"cut_off": json.loads(text[CUT_OFF_KEY]),
+            "legend_px": float(text[LEGEND_PX_KEY]) if text[LEGEND_PX_KEY] else None}
+
+
+def edge_ink(png: Path) -> int:
+    """Pixels on the image's outermost rows and columns that differ from the
+    figure background (white): text running over the edge leaves ink there."""
+    a = np.asarray(Image.open(png).convert("L"), dtype=int)
+    edges = np.concatenate([a[0], a[-1], a[:, 0], a[:, -1]])
+    return int(np.count_nonzero(edges < 200))
+
+
+def test_no_text_of_any_figure_is_cut_off(report):
+    for png in sorted(report.glob("*.png")):
+        facts = figure_facts(png)
+        assert facts["cut_off"] == [], f"{png.name}: text cut off by the figure's edge: {facts['cut_off']}"
+        assert edge_ink(png) == 0, f"{png.name}: {edge_ink(png)} dark pixels on the image's edge"
+
+
+def test_verdict_is_the_worst_of_its_own_lines():
+    crit = report_py.parse_criteria(
+        "E1: min 0.9e7: criterion holds\n"
+        "E2 (a): holds: drop 40 N\nE2 (b): holds\nE2 note (paper): 3 deg -> DIFFERS (ball mass assumed)\n"
+        "E3 (a): holds\nE3 (b): partly: drop 12 %\n"
+        "E4 (a): holds\nE4 (b): FAILS: unstable\nE4 note (x): -> DIFFERS\n"
+        "E5 note (x): -> matches\n"
+        "E6 (a): holds\nE6 note (x): -> matches\n")
+    assert report_py.verdict(crit["E1"]) == ("holds", "")
+    assert report_py.verdict(crit["E2"]) == ("partly", "E2 note (paper): 3 deg -> DIFFERS (ball mass assumed)")
+    assert report_py.verdict(crit["E3"]) == ("partly", "E3 (b): partly: drop 12 %")
+    assert report_py.verdict(crit["E4"])[0] == "FAILS"
+    assert report_py.verdict(crit["E5"])[0] == "missing"
+    assert report_py.verdict(crit["E6"]) == ("holds", "")
+
+
+def test_each_badge_shows_the_worst_line_and_why(report):
+    doc = page(report)
+    criteria = (report / "criteria.txt").read_text().splitlines()
+    for i in range(1, 9):
+        e = f"E{i}"
+        own = [line for line in criteria if line.startswith((f"{e} ", f"{e}:"))]
+        h2 = doc.xpath(f'//section[@id="{e}"]//h2')[0]
+        badge = h2.xpath('span[contains(@class, "badge")]')[0].text
+        reason = h2.xpath('span[@class="reason"]')
+        if any(re.search(r"\bfails\b", line, re.IGNORECASE) for line in own if " note " not in line):
+            assert badge == "FAILS", (e, own)
+        elif any("DIFFERS" in line for line in own):
+            assert badge == "partly", (e, own)
+            assert reason and "DIFFERS" in reason[0].text_content(), (e, own)
+        if badge != "holds":
+            assert reason and reason[0].text_content().strip() in own, (e, badge)
+    # The paper's ball-drop amplitude stands beside ours.
+    e8 = doc.xpath('//section[@id="E8"]//pre[@class="crit"]')[0].text_content()
+    assert "2.5 deg" in e8
+
+
+@pytest.fixture(scope="session")
+def shown(report):
+    """{png: (shown width, natural width)} from Chromium's layout of the page."""
+    if CHROMIUM is None:
+        pytest.skip("chromium not installed (scripts/setup.sh installs Debian's chromium)")
+    imgs = lxml_html.fromstring(render(report / "index.html")).iter("img")
+    return {i.get("src"): (float(i.get("data-shown-width")), float(i.get("data-natural-width"))) for i in imgs}
+
+
+def test_every_legend_is_at_least_9_px_as_the_page_shows_it(report, shown):
+    assert set(shown) == {p.name for p in report.glob("*.png")}
+    small = {}
+    for png, (width, natural) in shown.items():
+        legend_px = figure_facts(report / png)["legend_px"]
+        if legend_px is not None and legend_px * width / natural < MIN_LEGEND_PX:
+            small[png] = round(legend_px * width / natural, 1)
+    assert not small, f"legend font height on the page [px], below {MIN_LEGEND_PX}: {small}"
