@@ -40,7 +40,8 @@ SEED000 = "seed 000: Boaventura et al., <i>On the role of load motion compensati
 SEED002 = "seed 002: Zhao, Paine and Sentis, <i>Feedback parameter selection for impedance control of series elastic actuators</i>"
 
 # Each experiment: set-up and acceptance criterion (docs/model-reference.md), what the paper's figure shows
-# (with the numbers it prints), and our files. Figures: (png, caption).
+# (with the numbers it prints), and our files. Figures: (png, caption) beside the paper's description, or
+# (png, caption, "wide") below it at the page's full width (multi-panel figures, so their legends stay legible).
 EXPERIMENTS = [
     {
         "id": "E1", "title": "Hydraulic stiffness over the stroke", "paper": "seed 000 Fig. 9", "seed": SEED000,
@@ -148,9 +149,9 @@ EXPERIMENTS = [
                   "30 Hz, <q>K<sub>q</sub> = 293.6 Nm/rad, B<sub>q</sub> = 2.49 Nms/rad, K<sub>&tau;</sub> = 11.71 "
                   "A/Nm, B<sub>&tau;</sub> = 0.146 As/Nm</q>. Fig. 7, three load inertias: <q>At high frequencies, SEA "
                   "impedance approaches the load inertia impedance I<sub>j</sub>&middot;s</q>.",
-        "figures": [("e7_impedance.png", "impedance with asymptotes (Fig. 6)"),
-                    ("e7_impedance_torque_filter.png", "the same with the 100 Hz torque-derivative filter"),
-                    ("e7_impedance_load.png", "impedance with load inertias (Fig. 7)")],
+        "figures": [("e7_impedance_torque_filter.png", "Fig. 6 (a) with the 100 Hz torque-derivative filter"),
+                    ("e7_impedance.png", "impedance with asymptotes (Fig. 6)", "wide"),
+                    ("e7_impedance_load.png", "impedance with load inertias (Fig. 7)", "wide")],
         "data": ["e7_impedance.csv", "e7_impedance.txt", "e7_impedance_torque_filter.csv",
                  "e7_impedance_torque_filter.txt", "e7_impedance_load.csv", "e7_impedance_load.txt"],
     },
@@ -328,7 +329,7 @@ IMG_CHECK = """
 window.addEventListener("load", function () {
   var imgs = Array.prototype.slice.call(document.images);
   imgs.forEach(function (i) {
-    i.setAttribute("data-shown-width", i.getBoundingClientRect().width);
+    i.setAttribute("data-shown-width", i.width);
     i.setAttribute("data-natural-width", i.naturalWidth);
   });
   var broken = imgs.filter(function (i) { return !(i.complete && i.naturalWidth > 0); });
@@ -345,13 +346,14 @@ window.addEventListener("load", function () {
 
 def section(exp: dict, report: Path, criteria: dict[str, list[dict]]) -> str:
     entries = criteria.get(exp["id"], [])
-    figs = []
-    for png, caption in exp["figures"]:
+    figs, wide = [], []
+    for png, caption, *layout in exp["figures"]:
         if (report / png).exists():
-            figs.append(f'<figure><a href="{png}"><img src="{png}" alt="{html.escape(caption)}"></a>'
-                        f"<figcaption>Ours: {html.escape(caption)} (<code>{png}</code>)</figcaption></figure>")
+            fig = (f'<figure><a href="{png}"><img src="{png}" alt="{html.escape(caption)}"></a>'
+                   f"<figcaption>Ours: {html.escape(caption)} (<code>{png}</code>)</figcaption></figure>")
         else:
-            figs.append(f'<p class="badge FAILS">missing: {png}</p>')
+            fig = f'<p class="badge FAILS">missing: {png}</p>'
+        (wide if layout == ["wide"] else figs).append(fig)
     data = "".join(f'<li><a href="{f}">{f}</a></li>' if (report / f).exists() else f"<li>{f} (missing)</li>"
                    for f in exp["data"])
     crit = "\n".join(html.escape(e["line"]) + "".join("\n" + html.escape(d) for d in e["details"])
@@ -370,6 +372,7 @@ def section(exp: dict, report: Path, criteria: dict[str, list[dict]]) -> str:
  </div>
  <div>{''.join(figs)}</div>
 </div>
+{''.join(wide)}
 {table}
 <p><b>Verdict printed by the experiment script</b></p>
 <pre class="crit">{crit}</pre>
@@ -426,7 +429,7 @@ def main(report_dir: str = "report") -> Path:
         f'<tr><td><a href="#{e["id"]}">{e["id"]}</a></td><td>{e["title"]}</td><td>{e["paper"]}</td>'
         f'<td>{badge(criteria.get(e["id"], []))}</td></tr>'
         for e in EXPERIMENTS)
-    referenced = ({png for e in EXPERIMENTS for png, _ in e["figures"]} | {DESIGN_STUDY["figure"]}
+    referenced = ({f[0] for e in EXPERIMENTS for f in e["figures"]} | {DESIGN_STUDY["figure"]}
                   | {png for sec in SECTIONS for png, _ in sec["figures"]})
     extra = sorted(p.name for p in report.glob("*.png") if p.name not in referenced)
     extra_html = "" if not extra else "<h2>Other figures</h2>" + "".join(

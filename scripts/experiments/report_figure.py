@@ -23,16 +23,23 @@ TOLERANCE_PX = 0.5  # antialiasing: a glyph touching the edge is not cut off
 
 
 def _drawn_texts(fig):
-    """Every non-empty visible Text artist the figure draws (tick labels only
-    for the ticks inside the view, which are the ones drawn)."""
-    texts = [t for t in fig.findobj(Text, include_self=False) if t.get_visible() and t.get_text().strip()]
-    ticks = set()
+    """Every non-empty visible Text artist the figure draws: tick labels only
+    for ticks inside the view interval (matplotlib keeps, and skips drawing,
+    labels of ticks outside it)."""
+    undrawn = set()
     for ax in fig.axes:
         for axis in (ax.xaxis, ax.yaxis):
+            if not (ax.axison and axis.get_visible()):  # ax.axis("off"): no ticks, no axis label
+                undrawn.update(id(t) for t in axis.findobj(Text))
+                continue
+            lo, hi = sorted(axis.get_view_interval())
+            eps = 1e-9 * max(abs(hi - lo), 1e-300)
             for tick in axis.get_major_ticks() + axis.get_minor_ticks():
-                ticks.update({id(tick.label1), id(tick.label2)})
-            ticks.difference_update(id(t) for t in axis.get_ticklabels(minor=False) + axis.get_ticklabels(minor=True))
-    return [t for t in texts if id(t) not in ticks]
+                loc = tick.get_loc()
+                if loc is None or not lo - eps <= loc <= hi + eps:
+                    undrawn.update({id(tick.label1), id(tick.label2)})
+    return [t for t in fig.findobj(Text, include_self=False)
+            if t.get_visible() and t.get_text().strip() and id(t) not in undrawn]
 
 
 def check(fig, dpi: float) -> dict:
@@ -45,7 +52,7 @@ def check(fig, dpi: float) -> dict:
     for t in _drawn_texts(fig):
         b = t.get_window_extent(renderer)
         if b.x0 < -TOLERANCE_PX or b.y0 < -TOLERANCE_PX or b.x1 > width + TOLERANCE_PX or b.y1 > height + TOLERANCE_PX:
-            cut.append((t.get_text(), [round(v, 1) for v in (b.x0, b.y0, b.x1, b.y1)]))
+            cut.append((t.get_text(), [round(float(v), 1) for v in (b.x0, b.y0, b.x1, b.y1)]))
     sizes = [t.get_fontsize() * dpi / 72.0 for leg in fig.findobj(Legend) for t in leg.get_texts()
              if t.get_visible() and t.get_text().strip()]
     return {"cut_off": cut, "min_legend_px": min(sizes) if sizes else None, "width_px": width}

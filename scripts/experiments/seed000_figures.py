@@ -92,7 +92,7 @@ def main(binary, dist, out_dir):
     a1.set_ylabel("imaginary [rad/s]")
     a1.set_title("E4: open-loop poles, c = 0.5 (blue) ... 1.5 (red) (Fig. 8)", fontsize=9)
     a1.grid(True)
-    a1.legend(fontsize=7)
+    a1.legend(fontsize=8)
     ok_poles = all((r["placement"] == "BothLeft") == (float(r["c"]) < 1) for r in rows if float(r["c"]) != 1.0)
     _, _, nominal = force_step("electric", dist, 1.0, {"compensation_gain": 1.0}, t_end=1e-3)
     manual = {"auto_tune": False, "proportional_gain": nominal["proportional_gain_used"],
@@ -112,7 +112,7 @@ def main(binary, dist, out_dir):
     a2.set_ylabel("torque [N.m]")
     a2.set_title("E4: 1 N.m steps with the gains tuned for c = 1\n(unstable from c = 6.66)", fontsize=9)
     a2.grid(True)
-    a2.legend(fontsize=7)
+    a2.legend(fontsize=8)
     fig.tight_layout()
     save_figure(fig, out / "e4_fig8.png", dpi=120)
     plt.close(fig)
