@@ -114,7 +114,8 @@ def main(dist, out_dir):
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(6, 4.5), sharex=True)
     a1.plot(t, q, "b-")
     a1.set_ylabel("joint angle [deg]")
-    a1.set_title("E8: ball dropped from 20 cm on the arm (seed 002 Fig. 10)", fontsize=10)
+    a1.set_title(f"E8: ball dropped from 20 cm on the arm (seed 002 Fig. 10)\npeak deviation "
+                 f"{np.max(np.abs(q)):.2f} deg; the paper's: about 2.5 deg", fontsize=10)
     a1.grid(True)
     a2.plot(t, r["plant.spring_torque"], "b-", label="spring torque")
     a2.plot(t, r["ctrl.torque_command"], "r--", label="desired torque")

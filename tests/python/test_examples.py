@@ -127,8 +127,9 @@ def anchors(markdown: str) -> set[str]:
 def test_relative_links_and_anchors_resolve(doc):
     path = ROOT / doc
     text = path.read_text()
-    for target in re.findall(r"\]\(([^)\s]+)\)", text):
-        if re.match(r"\w+://", target):
+    # Links to files (a name with an extension) or anchors; not equations like "[z, v](t)".
+    for target in re.findall(r"\]\(((?:[\w./-]+\.\w+)?(?:#[\w-]+)?)\)", text):
+        if not target:
             continue
         file, _, anchor = target.partition("#")
         dest = (path.parent / file).resolve() if file else path
