@@ -245,3 +245,13 @@ def test_every_legend_is_at_least_9_px_as_the_page_shows_it(report, shown):
         if legend_px is not None and legend_px * width / natural < MIN_LEGEND_PX:
             small[png] = round(legend_px * width / natural, 1)
     assert not small, f"legend font height on the page [px], below {MIN_LEGEND_PX}: {small}"
+
+
+def test_the_stribeck_peak_is_the_breakaway_plus_seal_friction(report):
+    """The documented law peaks at F_brk' = F_brk + f_p (p_a + p_b) (docs/model-reference.md,
+    HydraulicActuator); the characterisation's title and summary line name that peak."""
+    line = next(line for line in (report / "criteria.txt").read_text().splitlines()
+                if line.startswith("characterisation: Stribeck peak"))
+    peak, f_brk, seal = (float(x) for x in re.findall(r"([\d.]+) N", line)[:3])
+    assert f_brk == 80.0 and seal > 0
+    assert abs(peak - (f_brk + seal)) <= 0.02 * (f_brk + seal), line
