@@ -1,10 +1,10 @@
 """What the README promises a new user, checked:
 
 * examples/force_step.py runs as it is and its result is the physics'
-  (the compensated force settles at the 100 N reference within 2 % and
-  within the controller's own linear-design settling prediction plus a
-  margin; the uncompensated one shows seed 000's early peak and drop and
-  settles later);
+  (the compensated force settles at the 100 N reference within 2 %, within
+  10 % of the settling time the controller's linear design predicts; the
+  uncompensated one shows seed 000's early peak and drop and, as its design
+  predicts, does not settle within the run);
 * the README's wiring tables are the connections of the shipped dist/*.ssp;
 * the README's relative links and anchors resolve, the two commands are
   there with CROSS=0, and nothing points outside the repository.
@@ -73,15 +73,17 @@ def test_force_step_example_settles_at_the_reference(force_step):
     assert t[-1] == pytest.approx(0.3) and np.all(d["reference_N"] == 100.0)
     assert abs(cmp_[-1] - 100.0) <= 2.0, cmp_[-1]
     ts_cmp = settling(t, cmp_, 100.0)
-    # The linearised loop the controller was designed on predicts the settling time; the
-    # co-simulated nonlinear plant (valve orifice, chamber volumes) settles within 50 % of it.
+    # The linearised loop the controller was designed on predicts the settling time (8.44 ms);
+    # the co-simulated nonlinear plant (valve orifice, chamber volumes) settles within 10 % of it.
     predicted = predicted_settling_time(1.0)
-    assert 0 < ts_cmp <= 1.5 * predicted, (ts_cmp, predicted)
+    assert abs(ts_cmp - predicted) <= 0.1 * predicted, (ts_cmp, predicted)
     # Without compensation: seed 000's early peak, then a drop as the load moves (>= 20 N) ...
     i_peak = int(np.argmax(unc[t < 0.05]))
     assert unc[i_peak] - unc[i_peak:].min() >= 20.0
-    # ... and it is still outside the band well after the compensated loop has settled.
-    assert np.any(np.abs(unc[t >= 2 * ts_cmp] - 100.0) > 2.0)
+    # ... and, as its own design predicts a settling time beyond the 0.3 s run (0.47 s), it
+    # is still outside the band at the end.
+    assert predicted_settling_time(0.0) > t[-1]
+    assert settling(t, unc, 100.0) == np.inf
     assert "compensated: final force" in stdout and "not compensated: final force" in stdout
 
 
