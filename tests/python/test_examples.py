@@ -147,3 +147,36 @@ def test_readme_gives_the_two_commands_with_cross_0_and_points_nowhere_outside()
     assert "/work/" not in text and "/home/" not in text
     first_screen = "\n".join(text.splitlines()[:25])
     assert "for" in first_screen and "engineers" in first_screen
+
+
+def readme_blocks(language: str) -> list[str]:
+    return re.findall(rf"^```{language}\n(.*?)^```", README.read_text(), re.MULTILINE | re.DOTALL)
+
+
+@pytest.fixture
+def user_dir(tmp_path):
+    """A folder where the README's relative paths (dist/, target/, .venv/) resolve, as in a checkout."""
+    fmu_path("HydraulicActuator")
+    for name in ["dist", "target", ".venv"]:
+        (tmp_path / name).symlink_to(ROOT / name)
+    return tmp_path
+
+
+def test_readme_quick_start_runs_the_loop_and_plots_it(user_dir):
+    block = next(b for b in readme_blocks("sh") if "actuator-fmus run dist/HydraulicForceLoop.ssp" in b)
+    r = subprocess.run(["bash", "-euo", "pipefail", "-c", block], cwd=user_dir, capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    rows = list(csv.DictReader(open(user_dir / "force.csv")))
+    assert float(rows[-1]["reference.signal"]) == 100.0
+    assert abs(float(rows[-1]["plant.force"]) - 100.0) <= 2.0
+    assert (user_dir / "force.png").read_bytes().startswith(b"\x89PNG")
+
+
+def test_readme_single_fmu_example_runs(user_dir):
+    block = next(b for b in readme_blocks("python") if "simulate_fmu" in b)
+    r = subprocess.run([sys.executable, "-c", block], cwd=user_dir, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    # 0.2 s at valve command 0.2 from mid stroke: the piston has moved, and stays within the 80 mm stroke.
+    position = float(r.stdout.split()[-1])
+    assert 0.04 < position <= 0.08, r.stdout
