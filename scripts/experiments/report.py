@@ -307,7 +307,7 @@ table.summary{border-collapse:collapse;margin:12px 0} table.summary td,table.sum
 .badge{display:inline-block;padding:1px 9px;border-radius:10px;font-weight:600;font-size:90%}
 .holds{background:#d7f2d7;color:#185c18} .partly{background:#fbeec2;color:#6b5300}
 .FAILS,.missing{background:#f8d2d2;color:#7a1010}
-.reason{font-size:60%;font-weight:400;color:#555;margin-left:8px}
+.reason{font-size:60%;font-weight:400;color:#555;margin-left:8px} table.summary .reason{font-size:80%;display:block;margin:2px 0 0}
 .pair{display:grid;grid-template-columns:minmax(260px,1fr) 2.2fr;gap:24px;align-items:start}
 .paperbox{background:#f5f6fa;border-left:4px solid #8892b0;padding:10px 14px}
 .paperbox q{font-style:italic}
