@@ -445,7 +445,7 @@ def main(report_dir: str = "report") -> Path:
 (<code>scripts/main.sh</code>). Every figure is ours, made with the packaged FMUs; the paper's figures are described
 in words with the numbers they print. <span id="img-status">figure check runs when the page has loaded</span></p>
 <p>{SEED000}<br>{SEED002}</p>
-<table class="summary"><tr><th>experiment</th><th>what</th><th>paper</th><th>criterion</th></tr>{rows}</table>
+<table class="summary"><tr><th>experiment</th><th>what</th><th>paper</th><th>verdict</th></tr>{rows}</table>
 <p class="small">Verdicts are parsed from <a href="criteria.txt">criteria.txt</a>, the lines the experiment scripts
 print, and each is the worst of its own lines: <i>FAILS</i> when a criterion line says so, <i>partly</i> when a
 criterion line does not hold or a note (<q>E7 note</q>, comparing with the paper's text beyond the acceptance
