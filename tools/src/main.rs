@@ -74,15 +74,57 @@ enum Command {
 }
 
 /// Errors are printed here, one line with their causes, so that no
-/// backtrace follows them even when RUST_BACKTRACE is set.
+/// backtrace follows them even when RUST_BACKTRACE is set; status 1. A
+/// closed standard output (`run ... | head -1`) ends quietly with status 0.
 fn main() -> ExitCode {
-    match run(Cli::parse().command) {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return argument_error(e),
+    };
+    match run(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if runner::output::is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::FAILURE
         }
     }
+}
+
+/// clap's verdict on the arguments: help and version as clap prints them
+/// (status 0), every error as one line with status 1, without clap's tips
+/// (which suggest `-- -1` for a negative number), keeping its suggestion
+/// of a close name.
+fn argument_error(e: clap::Error) -> ExitCode {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+        eprintln!("error: a command is needed; see actuator-fmus --help");
+        return ExitCode::FAILURE;
+    }
+    let text = e.render().to_string();
+    let first = text.lines().next().unwrap_or("invalid arguments");
+    let first = first.strip_prefix("error: ").unwrap_or(first);
+    let mut line = first.to_string();
+    for kind in [ContextKind::SuggestedArg, ContextKind::SuggestedSubcommand, ContextKind::SuggestedValue] {
+        match e.get(kind) {
+            Some(ContextValue::String(s)) => line.push_str(&format!(" (did you mean {s}?)")),
+            Some(ContextValue::Strings(v)) if !v.is_empty() => {
+                line.push_str(&format!(" (did you mean {}?)", v.join(" or ")))
+            }
+            _ => {}
+        }
+    }
+    let command = std::env::args()
+        .nth(1)
+        .filter(|a| !a.starts_with('-') && e.kind() != ErrorKind::InvalidSubcommand)
+        .map(|c| format!("{c} "))
+        .unwrap_or_default();
+    eprintln!("error: {line}; see actuator-fmus {command}--help");
+    ExitCode::FAILURE
 }
 
 fn run(command: Command) -> Result<()> {

@@ -10,11 +10,14 @@ use super::master::{FirstInputs, Order};
 #[derive(clap::Args, Debug, Clone)]
 pub struct SimArgs {
     /// Stop time [s] (default: the file's DefaultExperiment).
-    #[arg(long, allow_negative_numbers = true)]
+    // Hyphen values: `-1e-4` is a value to refuse with a reason, not an
+    // unknown option.
+    #[arg(long, allow_hyphen_values = true)]
     pub stop: Option<f64>,
     /// Communication step [s] (default: the file's step, else the smallest
-    /// default step of its FMUs).
-    #[arg(long, allow_negative_numbers = true)]
+    /// default step of its FMUs). A step that does not divide the run
+    /// shortens the last one to end at the stop time, and says so.
+    #[arg(long, allow_hyphen_values = true)]
     pub step: Option<f64>,
     /// Master order: jacobi (all FMUs read, then all step) or gauss-seidel
     /// (in the system's component order).
@@ -28,7 +31,8 @@ pub struct SimArgs {
     #[arg(long, value_enum, default_value_t = FirstInputs::Outputs)]
     pub first_inputs: FirstInputs,
     /// Parameter or unconnected input value, after the file's own:
-    /// component.variable=value (enumerations by item name or value).
+    /// component.variable=value (enumerations by item name or value; a Real
+    /// in its unit or a display unit it declares: "plant.supply_pressure=160 bar").
     #[arg(
         long = "set",
         value_name = "COMPONENT.VARIABLE=VALUE",
@@ -55,6 +59,11 @@ pub struct RunArgs {
     /// Variables to record, component.variable (default: every output).
     #[arg(long, value_name = "COMPONENT.VARIABLE,...", value_delimiter = ',')]
     pub record: Vec<String>,
+    /// Time between CSV rows [s], a multiple of the step (default: every
+    /// step): rows at start + k DT, as every n-th row of the every-step
+    /// run, and the stop time.
+    #[arg(long, value_name = "DT", allow_hyphen_values = true)]
+    pub output_interval: Option<f64>,
     /// CSV file for the recorded variables (default: standard output).
     #[arg(long)]
     pub out: Option<PathBuf>,

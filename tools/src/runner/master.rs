@@ -49,9 +49,19 @@ pub struct Plan {
     pub first_inputs: FirstInputs,
     /// Show a progress bar on a terminal when the run takes long.
     pub progress: bool,
+    /// Record every n-th communication point (and the last one).
+    pub record_every: usize,
 }
 
 impl Plan {
+    /// The last step's length when the step does not divide the run (it is
+    /// shortened to end exactly at `stop`), else None.
+    pub fn shortened_last_step(&self) -> Option<f64> {
+        let n = self.steps();
+        let last = self.stop - self.time(n.saturating_sub(1));
+        (n > 0 && (self.step - last).abs() > 1e-9 * self.step).then_some(last)
+    }
+
     /// Number of steps; the last one is shortened to end exactly at `stop`.
     pub fn steps(&self) -> usize {
         ((self.stop - self.start) / self.step - 1e-9)
@@ -76,6 +86,9 @@ impl Plan {
                 self.start,
                 self.stop
             );
+        }
+        if self.record_every == 0 {
+            bail!("record_every must be at least 1");
         }
         if self.first_inputs == FirstInputs::Zero && self.order != Order::Jacobi {
             bail!("--first-inputs zero needs --order jacobi");
@@ -307,8 +320,8 @@ pub fn propagate_initial_values(sys: &mut System, time: f64) -> Result<()> {
 }
 
 /// The steps of an initialised system: `sink(time, values of probes)` at
-/// every communication point, start and stop included. Returns the number
-/// of steps.
+/// every `plan.record_every`-th communication point, start and stop
+/// included. Returns the number of steps.
 pub fn run_steps(
     sys: &mut System,
     plan: &Plan,
@@ -354,8 +367,10 @@ pub fn run_steps(
         if let Some(inputs) = inputs {
             inputs.apply(sys, t_next)?;
         }
-        sampler.sample(sys, probes, t_next, &mut row)?;
-        sink(t_next, &row)?;
+        if (k + 1) % plan.record_every == 0 || k + 1 == n {
+            sampler.sample(sys, probes, t_next, &mut row)?;
+            sink(t_next, &row)?;
+        }
         if plan.progress && k % 1024 == 0 {
             if !shown && started.elapsed() > PROGRESS_AFTER && std::io::stderr().is_terminal() {
                 bar.set_draw_target(ProgressDrawTarget::stderr());
@@ -384,6 +399,7 @@ mod tests {
             order: Order::Jacobi,
             first_inputs: FirstInputs::Outputs,
             progress: false,
+            record_every: 1,
         };
         assert_eq!(p.steps(), 5000);
         assert_eq!(p.time(5000), 0.5);
@@ -394,6 +410,9 @@ mod tests {
         };
         assert_eq!(p.steps(), 3);
         assert!((p.time(3) - p.time(2) - 0.05).abs() < 1e-12);
+        assert!((p.shortened_last_step().unwrap() - 0.05).abs() < 1e-12);
+        let p = Plan { stop: 0.3, ..p };
+        assert_eq!(p.shortened_last_step(), None);
     }
 
     #[test]
@@ -405,6 +424,7 @@ mod tests {
             order: Order::GaussSeidel,
             first_inputs: FirstInputs::Zero,
             progress: false,
+            record_every: 1,
         };
         assert!(format!("{}", p.check().unwrap_err()).contains("jacobi"));
     }

@@ -12,18 +12,25 @@
 //!   hypercubes), metrics of the recorded signals, one CSV row per design;
 //!   `sweep::serve`, a process answering ranges of designs (Dask workers)
 //! * `fmu_log`: what the FMUs log, attached to the error of a failed call
+//! * `output`, `csv_text`: the CSV, written atomically and without a
+//!   String per value; `interrupt`: cleaning up on SIGINT/SIGTERM
+//! * `units`: values given in a unit the variable declares (`160 bar`)
 
 mod args;
+mod csv_text;
 pub mod designs;
 mod fmu_log;
 pub mod inputs;
+mod interrupt;
 mod master;
 pub mod metrics;
 mod model_info;
+pub mod output;
 mod slave;
 mod ssd;
 pub mod sweep;
 mod system;
+mod units;
 mod values;
 
 use std::io::Write;
@@ -35,6 +42,7 @@ use master::{Order, Plan, Probe};
 
 pub fn run(args: &RunArgs) -> Result<()> {
     fmu_log::install();
+    interrupt::install();
     let loading = std::time::Instant::now();
     let mut sys = system::load(&args.file)?;
     let loading = loading.elapsed();
@@ -42,15 +50,10 @@ pub fn run(args: &RunArgs) -> Result<()> {
         sys.add_override(text)?;
     }
     let probes = probes(&sys, &args.record)?;
-    let plan = plan(&sys, &args.sim)?;
+    let mut plan = plan(&sys, &args.sim)?;
+    plan.record_every = record_every(args.output_interval, plan.step)?;
     let inputs = read_inputs(&sys, &args.sim, &plan)?;
-    let mut out: Box<dyn Write> = match &args.out {
-        Some(path) => Box::new(std::io::BufWriter::new(
-            std::fs::File::create(path)
-                .with_context(|| format!("cannot create {}", path.display()))?,
-        )),
-        None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
-    };
+    let mut out = output::Output::open(args.out.as_deref())?;
     let started = std::time::Instant::now();
     master::initialise(&mut sys, &plan, inputs.as_ref())?;
     let initialisation = started.elapsed();
@@ -60,34 +63,33 @@ pub fn run(args: &RunArgs) -> Result<()> {
         .chain(probes.iter().map(|p| p.header.as_str()))
         .collect();
     writeln!(out, "{}", header.join(","))?;
-    let mut line = String::new();
+    let mut row = csv_text::RowWriter::default();
+    let mut rows = 0;
     let steps = master::run_steps(
         &mut sys,
         &plan,
         &probes,
         inputs.as_ref(),
         &mut |time, values| {
-            // Times are start + k h; 12 digits drop the rounding noise of k h
-            // (0.049800000000000004) from the column people read.
-            let shown: f64 = format!("{time:.12e}").parse().unwrap_or(time);
-            line.clear();
-            line.push_str(&fmi2_export::format_real(shown));
+            row.line.clear();
+            row.time(time);
             for v in values {
-                line.push(',');
-                line.push_str(&v.csv());
+                row.line.push(b',');
+                row.value(v);
             }
-            line.push('\n');
-            out.write_all(line.as_bytes())?;
+            row.line.push(b'\n');
+            out.write_all(&row.line)?;
+            rows += 1;
             Ok(())
         },
     )?;
+    out.finish()?;
     let stats = master::Stats {
         steps,
-        rows: steps + 1,
+        rows,
         initialisation,
         stepping: started.elapsed() - initialisation,
     };
-    out.flush()?;
     let order = match plan.order {
         Order::Jacobi => "Jacobi",
         Order::GaussSeidel => "Gauss-Seidel",
@@ -119,6 +121,27 @@ pub fn run(args: &RunArgs) -> Result<()> {
         probes.len()
     );
     Ok(())
+}
+
+/// `--output-interval DT` as a number of steps: DT must be a whole
+/// multiple of the step (to 1e-9), so that rows fall on communication points.
+fn record_every(interval: Option<f64>, step: f64) -> Result<usize> {
+    let Some(dt) = interval else {
+        return Ok(1);
+    };
+    if !(dt > 0.0 && dt.is_finite()) {
+        bail!("--output-interval {dt}: must be a positive number of seconds");
+    }
+    let ratio = dt / step;
+    let n = ratio.round();
+    if n < 1.0 || (ratio - n).abs() > 1e-9 * ratio {
+        bail!(
+            "--output-interval {dt}: must be a multiple of the step {step} s (it is {ratio:.4} steps); \
+             give --step {} or an interval of a whole number of steps",
+            if n < 1.0 { dt } else { dt / n }
+        );
+    }
+    Ok(n as usize)
 }
 
 /// `--input`, read and checked against the run's time span.
@@ -201,7 +224,15 @@ fn plan(sys: &system::System, args: &SimArgs) -> Result<Plan> {
         order: args.order,
         first_inputs: args.first_inputs,
         progress: true,
+        record_every: 1,
     };
     plan.check()?;
+    if let Some(last) = plan.shortened_last_step() {
+        eprintln!(
+            "note: the step {step} s does not divide the run from {start} to {stop} s: \
+             the last step is shortened to {} s to end at {stop} s",
+            fmi2_export::format_real(format!("{last:.12e}").parse().unwrap_or(last))
+        );
+    }
     Ok(plan)
 }

@@ -25,6 +25,9 @@ pub struct VarInfo {
     pub ty: VarType,
     /// Real unit, from the variable or its declared type.
     pub unit: Option<String>,
+    /// The display units the unit's definition declares (values may be
+    /// given in them, see `units`).
+    pub display_units: Vec<DisplayUnit>,
     /// Enumeration items (name, value).
     pub items: Vec<(String, i32)>,
 }
@@ -45,6 +48,15 @@ impl VarInfo {
         };
         format!("{article} {ty} {}{unit}", self.causality)
     }
+}
+
+/// A UnitDefinitions display unit: `display = factor * value + offset`,
+/// kept as the file's decimal texts so that conversions are exact.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DisplayUnit {
+    pub name: String,
+    pub factor: String,
+    pub offset: String,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -79,6 +91,20 @@ impl ModelInfo {
             .type_definitions
             .map(|t| t.simple_type)
             .unwrap_or_default();
+        let units = md.unit_definitions.map(|u| u.unit).unwrap_or_default();
+        let display_units = |unit: &Option<String>| -> Vec<DisplayUnit> {
+            let Some(def) = unit.as_ref().and_then(|u| units.iter().find(|d| &d.name == u)) else {
+                return Vec::new();
+            };
+            def.display_unit
+                .iter()
+                .map(|d| DisplayUnit {
+                    name: d.name.clone(),
+                    factor: d.factor.clone().unwrap_or_else(|| "1".into()),
+                    offset: d.offset.clone().unwrap_or_else(|| "0".into()),
+                })
+                .collect()
+        };
         let simple = |name: &Option<String>| {
             name.as_ref()
                 .and_then(|n| types.iter().find(|t| &t.name == n))
@@ -106,13 +132,15 @@ impl ModelInfo {
                 } else {
                     (VarType::String, None, Vec::new())
                 };
+                let unit = unit.filter(|u| !u.is_empty());
                 VarInfo {
                     name: sv.name,
                     vr: sv.value_reference,
                     causality: sv.causality.unwrap_or_else(|| "local".into()),
                     variability: sv.variability.unwrap_or_else(|| "continuous".into()),
                     ty,
-                    unit: unit.filter(|u| !u.is_empty()),
+                    display_units: display_units(&unit),
+                    unit,
                     items,
                 }
             })
@@ -144,6 +172,8 @@ impl ModelInfo {
 struct Md {
     #[serde(rename = "@modelName")]
     model_name: String,
+    #[serde(rename = "UnitDefinitions")]
+    unit_definitions: Option<UnitDefinitions>,
     #[serde(rename = "TypeDefinitions")]
     type_definitions: Option<TypeDefinitions>,
     #[serde(rename = "DefaultExperiment")]
@@ -160,6 +190,30 @@ struct CoSimulationAttrs {
     can_get_and_set_state: Option<String>,
     #[serde(rename = "@canSerializeFMUstate")]
     can_serialize_state: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct UnitDefinitions {
+    #[serde(rename = "Unit", default)]
+    unit: Vec<UnitDef>,
+}
+
+#[derive(Deserialize)]
+struct UnitDef {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "DisplayUnit", default)]
+    display_unit: Vec<DisplayUnitAttrs>,
+}
+
+#[derive(Deserialize)]
+struct DisplayUnitAttrs {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@factor")]
+    factor: Option<String>,
+    #[serde(rename = "@offset")]
+    offset: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -261,6 +315,8 @@ mod tests {
         assert_eq!(shape.items[4], ("impulse".to_string(), 5));
         assert_eq!(md.var("start_time").unwrap().unit.as_deref(), Some("s"));
         assert_eq!(md.var("signal").unwrap().unit, None);
+        let ms = &md.var("start_time").unwrap().display_units;
+        assert!(ms.iter().any(|d| d.name == "ms" && d.factor == "1000"), "{ms:?}");
         assert_eq!(md.var("signal").unwrap().causality, "output");
         assert_eq!(md.experiment.step, Some(1e-4));
         assert!(md.can_get_and_set_state);

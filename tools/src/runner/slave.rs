@@ -11,6 +11,7 @@ use fmi::fmi2::{Fmi2Error, Fmi2Res};
 use fmi::traits::FmiImport;
 
 use super::fmu_log;
+use super::interrupt::{self, Tracked};
 use super::model_info::{ModelInfo, VarInfo, VarType};
 use super::values::{self, Value};
 
@@ -18,14 +19,19 @@ use super::values::{self, Value};
 pub struct Fmu {
     pub import: Fmi2Import,
     pub info: ModelInfo,
+    /// The unpacked folder, removed on a signal too.
+    _unpacked: Tracked,
 }
 
 impl Fmu {
     /// Import an FMU from its bytes; `origin` names it in errors.
     pub fn load(bytes: Vec<u8>, origin: &str) -> Result<Rc<Fmu>> {
         let bytes = host_binaries_only(bytes).with_context(|| origin.to_string())?;
-        let import: Fmi2Import = fmi::import::new(std::io::Cursor::new(bytes))
-            .map_err(|e| anyhow!("cannot import {origin}: {e}"))?;
+        let (import, unpacked) = interrupt::creating(
+            || fmi::import::new::<_, Fmi2Import>(std::io::Cursor::new(bytes)),
+            |i| i.archive_path(),
+        )
+        .map_err(|e| anyhow!("cannot import {origin}: {e}"))?;
         let path = import.archive_path().join("modelDescription.xml");
         let xml = std::fs::read_to_string(&path)
             .with_context(|| format!("{origin}: cannot read modelDescription.xml"))?;
@@ -33,7 +39,11 @@ impl Fmu {
         if import.model_description().co_simulation.is_none() {
             bail!("{origin} does not support FMI 2.0 Co-Simulation");
         }
-        Ok(Rc::new(Fmu { import, info }))
+        Ok(Rc::new(Fmu {
+            import,
+            info,
+            _unpacked: unpacked,
+        }))
     }
 }
 

@@ -22,7 +22,6 @@
 //! threads, nor on `--range` splitting the design list into parts.
 
 use std::collections::{BTreeMap, HashMap, HashSet};
-use std::io::Write;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
@@ -36,8 +35,9 @@ use super::inputs::Inputs;
 use super::master::{self, FirstInputs, Plan, Probe};
 use super::metrics::{self, MetricSpec};
 use super::system::{self, System};
+use super::output::Output as OutputFile;
 use super::values::Value;
-use super::{fmu_log, SimArgs};
+use super::{fmu_log, interrupt, SimArgs};
 
 mod serve;
 
@@ -578,7 +578,7 @@ impl<'a> Worker<'a> {
 
 /// Rows written in design order as they complete.
 struct Output {
-    csv: csv::Writer<Box<dyn Write + Send>>,
+    csv: csv::Writer<OutputFile>,
     pending: BTreeMap<usize, Vec<String>>,
     next: usize,
     failed: usize,
@@ -631,18 +631,9 @@ fn row_text(job: &Job, index: usize, result: &Result<Vec<f64>>) -> Vec<String> {
     row
 }
 
-fn open_output(out: &Option<PathBuf>) -> Result<Box<dyn Write + Send>> {
-    Ok(match out {
-        Some(path) => Box::new(std::io::BufWriter::new(
-            std::fs::File::create(path)
-                .with_context(|| format!("cannot create {}", path.display()))?,
-        )),
-        None => Box::new(std::io::BufWriter::new(std::io::stdout())),
-    })
-}
-
 pub fn sweep(args: &SweepArgs) -> Result<()> {
     fmu_log::install();
+    interrupt::install();
     let started = Instant::now();
     let (sys, inputs) = prepare(args)?;
     let loading = started.elapsed();
@@ -665,6 +656,10 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         return list(args, &designs, range);
     }
     let (job, todo) = job(args, &sys, plan, designs, range, &inputs)?;
+    // Every signal resolved before anything is written.
+    for s in &job.signals {
+        super::probe(&sys, s).with_context(|| format!("--metric signal {s}"))?;
+    }
     let shared = SharedStates::new(todo, sys.slaves.len());
     let total = job.range.len();
     let threads = args
@@ -676,7 +671,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         })
         .clamp(1, total.max(1));
 
-    let mut csv = csv::Writer::from_writer(open_output(&args.out)?);
+    let mut csv = csv::Writer::from_writer(OutputFile::open(args.out.as_deref())?);
     csv.write_record(header(&job))?;
     let output = Mutex::new(Output {
         csv,
@@ -776,17 +771,25 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     for t in timings {
         timing.add(&t?);
     }
-    let mut out = output.into_inner().unwrap_or_else(|e| e.into_inner());
-    out.csv.flush()?;
+    let out = output.into_inner().unwrap_or_else(|e| e.into_inner());
+    let failed = out.failed;
+    finish(out.csv)?;
     let part = if total == job.designs.rows.len() {
         String::new()
     } else {
         format!(", designs {}..{}", job.range.start, job.range.end)
     };
     report(
-        args, &job, "sweep", total, &part, threads, started, out.failed, &timing,
+        args, &job, "sweep", total, &part, threads, started, failed, &timing,
     );
     Ok(())
+}
+
+/// The CSV flushed and its file put in place.
+fn finish(csv: csv::Writer<OutputFile>) -> Result<()> {
+    csv.into_inner()
+        .map_err(|e| anyhow::Error::from(e.into_error()))?
+        .finish()
 }
 
 /// The sweep's timing line on standard error (scripts/perf/sweep_benchmark.py
@@ -835,12 +838,12 @@ fn header(job: &Job) -> Vec<String> {
 
 /// `--list`: the design list of `range` (design index and varied values).
 fn list(args: &SweepArgs, designs: &Designs, range: std::ops::Range<usize>) -> Result<()> {
-    let mut csv = csv::Writer::from_writer(open_output(&args.out)?);
+    let mut csv = csv::Writer::from_writer(OutputFile::open(args.out.as_deref())?);
     csv.write_record(design_header(designs))?;
     for d in range.clone() {
         csv.write_record(design_cells(designs, d))?;
     }
-    csv.flush()?;
+    finish(csv)?;
     // How the list splits into levels of the outermost variable.
     eprintln!(
         "list: {} designs ({}), in blocks of {} that share the outermost value",

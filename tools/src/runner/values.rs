@@ -5,6 +5,7 @@ use anyhow::{bail, Result};
 
 use super::model_info::{VarInfo, VarType};
 use super::ssd::SsvValue;
+use super::units;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Value {
@@ -40,13 +41,16 @@ fn enumeration_item(var: &VarInfo, text: &str) -> Result<i32> {
     }
 }
 
-/// `text` as a value of `var`.
+/// `text` as a value of `var`; a Real may carry a unit (`160 bar`).
 pub fn parse(var: &VarInfo, text: &str) -> Result<Value> {
     let t = text.trim();
     Ok(match var.ty {
-        VarType::Real => match t.parse::<f64>() {
-            Ok(v) if v.is_finite() => Value::Real(v),
-            _ => bail!("{t:?} is not a finite number"),
+        VarType::Real => match units::split(t) {
+            (number, Some(unit)) => Value::Real(units::convert(var, number, unit)?),
+            _ => match t.parse::<f64>() {
+                Ok(v) if v.is_finite() => Value::Real(v),
+                _ => bail!("{t:?} is not a finite number"),
+            },
         },
         VarType::Integer => match t.parse::<i32>() {
             Ok(v) => Value::Integer(v),
@@ -136,6 +140,7 @@ mod tests {
             variability: "fixed".into(),
             ty,
             unit: Some("Hz".into()),
+            display_units: Vec::new(),
             items: vec![("step".into(), 1), ("ramp".into(), 2)],
         }
     }

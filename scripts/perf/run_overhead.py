@@ -1,0 +1,167 @@
+"""The runner's cost over the FMUs' own: the whole `actuator-fmus run`
+process (start, unzip, load, initialise, step, write the CSV to a pipe)
+per step, divided by what a minimal C master (stepbench.c: every FMU's
+fmi2DoStep and the connections' fmi2GetReal/fmi2SetReal, nothing recorded)
+spends per step on the same FMUs, parameter values and connections.
+
+Cases: HydraulicForceLoop (dist/HydraulicForceLoop.ssp) and
+HydraulicActuator alone (valve_command 0.05, a 200 N external force), each
+with every output recorded and with one; 30,000 steps of 0.1 ms by default.
+
+    .venv/bin/python scripts/perf/run_overhead.py [--runner BIN ...] [--steps N] [--repeat R]
+
+Prints one table per runner binary: whole run per step, C master per step,
+ratio (target: at most 2). Medians of --repeat runs (default 5).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+DIST = ROOT / "dist"
+STEP = 1e-4
+SSD = "{http://ssp-standard.org/SSP1/SystemStructureDescription}"
+SSV = "{http://ssp-standard.org/SSP1/SystemStructureParameterValues}"
+ACTUATOR_INPUTS = {"valve_command": 0.05, "external_force": 200.0}
+
+
+def variables(fmu_dir: Path) -> tuple[str, dict[str, tuple[str, int]], list[str]]:
+    """GUID, name -> (type, value reference), and the Real outputs."""
+    md = ET.parse(fmu_dir / "modelDescription.xml").getroot()
+    out, outputs = {}, []
+    for sv in md.iter("ScalarVariable"):
+        ty = next(c.tag for c in sv if c.tag in ("Real", "Integer", "Boolean", "Enumeration", "String"))
+        out[sv.get("name")] = (ty, int(sv.get("valueReference")))
+        if sv.get("causality") == "output":
+            outputs.append(sv.get("name"))
+    return md.get("guid"), out, outputs
+
+
+def unpack_fmu(data: bytes, into: Path) -> tuple[Path, str, dict, list[str]]:
+    into.mkdir(parents=True)
+    fmu = into / "x.fmu"
+    fmu.write_bytes(data)
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(into)
+    lib = next((into / "binaries" / "linux64").glob("*.so"))
+    guid, vars_, outputs = variables(into)
+    return lib, guid, vars_, outputs
+
+
+def ssv_parameters(root: ET.Element, component: str):
+    for p in root.iter(f"{SSV}Parameter"):
+        name = p.get("name")
+        name = name[len(component) + 1:] if name.startswith(component + ".") else name
+        value = next(iter(p))
+        yield name, value.tag.replace(SSV, ""), value.get("value")
+
+
+def plan_of_ssp(ssp: Path, tmp: Path) -> tuple[list[str], list[str]]:
+    """stepbench plan lines (without steps) and every output as component.variable."""
+    lines, outputs, index = [], [], {}
+    with zipfile.ZipFile(ssp) as z:
+        ssd = ET.fromstring(z.read("SystemStructure.ssd"))
+        comps = list(ssd.iter(f"{SSD}Component"))
+        infos = []
+        for i, c in enumerate(comps):
+            name = c.get("name")
+            lib, guid, vars_, outs = unpack_fmu(z.read(c.get("source")), tmp / name)
+            lines.append(f"fmu {name} {lib} {guid} file://{tmp / name / 'resources'}")
+            index[name] = i
+            infos.append(vars_)
+            outputs += [f"{name}.{o}" for o in outs]
+        for i, c in enumerate(comps):
+            for binding in c.iter(f"{SSD}ParameterBinding"):
+                src = binding.get("source")
+                root = ET.fromstring(z.read(src)) if src else binding
+                for name, ty, value in ssv_parameters(root, c.get("name")):
+                    kind, vr = infos[i][name]
+                    if ty == "Real":
+                        lines.append(f"real {i} {vr} {value}")
+                    elif ty == "Boolean":
+                        lines.append(f"boolean {i} {vr} {1 if value in ('true', '1') else 0}")
+                    else:
+                        lines.append(f"integer {i} {vr} {value}")
+        for k in ssd.iter(f"{SSD}Connection"):
+            a, b = index[k.get("startElement")], index[k.get("endElement")]
+            va = infos[a][k.get("startConnector")][1]
+            vb = infos[b][k.get("endConnector")][1]
+            lines.append(f"link {a} {va} {b} {vb}")
+    return lines, outputs
+
+
+def plan_of_actuator(fmu: Path, tmp: Path) -> tuple[list[str], list[str]]:
+    lib, guid, vars_, outputs = unpack_fmu(fmu.read_bytes(), tmp / "plant")
+    lines = [f"fmu plant {lib} {guid} file://{tmp / 'plant' / 'resources'}"]
+    lines += [f"real 0 {vars_[n][1]} {v}" for n, v in ACTUATOR_INPUTS.items()]
+    return lines, outputs
+
+
+def median_wall(cmd: list[str], repeat: int) -> float:
+    walls = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        walls.append(time.perf_counter() - t0)
+    return statistics.median(walls)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runner", action="append", type=Path,
+                    help="actuator-fmus binaries to compare (default: target/release/actuator-fmus)")
+    ap.add_argument("--steps", type=int, default=30_000)
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+    runners = args.runner or [ROOT / "target" / "release" / "actuator-fmus"]
+    stop = args.steps * STEP
+    tmp = Path(tempfile.mkdtemp(prefix="run-overhead-"))
+    bench = tmp / "stepbench"
+    subprocess.run(["cc", "-O2", "-o", bench, Path(__file__).with_name("stepbench.c"), "-ldl"], check=True)
+
+    ssp, fmu = DIST / "HydraulicForceLoop.ssp", DIST / "HydraulicActuator.fmu"
+    loop_plan, loop_outputs = plan_of_ssp(ssp, tmp / "loop")
+    act_plan, act_outputs = plan_of_actuator(fmu, tmp / "actuator")
+    sets = ",".join(f"{n}={v}" for n, v in ACTUATOR_INPUTS.items())
+    cases = [
+        (f"HydraulicForceLoop, every output ({len(loop_outputs)})", loop_plan, [ssp], []),
+        ("HydraulicForceLoop, plant.force", loop_plan, [ssp], ["--record", "plant.force"]),
+        (f"HydraulicActuator, every output ({len(act_outputs)})", act_plan, [fmu, "--set", sets], []),
+        ("HydraulicActuator, force", act_plan, [fmu, "--set", sets], ["--record", "force"]),
+    ]
+    c_cost = {}
+    for name, plan, _, _ in cases:
+        if id(plan) not in c_cost:
+            path = tmp / f"plan-{len(c_cost)}.txt"
+            path.write_text("\n".join([f"steps {args.steps}", f"step {STEP!r}", f"stop {stop!r}"] + plan) + "\n")
+            ns = []
+            for _ in range(args.repeat):
+                out = subprocess.run([bench, path], check=True, capture_output=True, text=True).stdout.split()
+                ns.append(float(out[3]))
+            c_cost[id(plan)] = statistics.median(ns) * 1e-9
+    print(f"{args.steps} steps of {STEP} s, medians of {args.repeat} runs; "
+          "C master = every fmi2DoStep + connections, nothing recorded")
+    for runner in runners:
+        print(f"\nrunner {runner}")
+        print(f"| case | whole run per step | C master per step | ratio |")
+        print("|---|---:|---:|---:|")
+        for name, plan, target, extra in cases:
+            cmd = [str(runner), "run", str(target[0]), *map(str, target[1:]),
+                   "--stop", repr(stop), "--step", repr(STEP), *extra]
+            wall = median_wall(cmd, args.repeat) / args.steps
+            c = c_cost[id(plan)]
+            print(f"| {name} | {wall * 1e6:.2f} µs | {c * 1e6:.2f} µs | {wall / c:.2f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

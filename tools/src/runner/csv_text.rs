@@ -1,0 +1,275 @@
+//! The CSV text of `run`, written straight into a reused byte buffer: the
+//! same text as `fmi2_export::format_real` (shortest round-trip digits,
+//! plain between 1e-3 and 1e7, exponent form outside), from `ryu`'s
+//! digits without a String per value; times rounded to 13 significant
+//! digits as `format!("{t:.12e}")` did, without formatting and parsing
+//! them.
+
+use super::values::Value;
+
+/// Shortest round-trip decimal of a finite, non-zero `v`: (negative,
+/// digits without leading or trailing zeros, exponent) with
+/// |v| = 0.d1d2... x 10^exponent.
+struct Decimal {
+    negative: bool,
+    digits: [u8; 24],
+    len: usize,
+    exponent: i32,
+}
+
+impl Decimal {
+    fn of(v: f64, buffer: &mut ryu::Buffer) -> Decimal {
+        let text = buffer.format_finite(v).as_bytes();
+        let (negative, text) = match text.first() {
+            Some(b'-') => (true, &text[1..]),
+            _ => (false, text),
+        };
+        let (mantissa, exp) = match text.iter().position(|&b| b == b'e') {
+            Some(i) => (&text[..i], parse_exponent(&text[i + 1..])),
+            None => (text, 0),
+        };
+        let mut d = Decimal {
+            negative,
+            digits: [0; 24],
+            len: 0,
+            exponent: exp,
+        };
+        // Digits before the point raise the exponent; leading zeros after
+        // it lower it; trailing zeros ("100.0") are dropped below.
+        let mut seen_point = false;
+        for &b in mantissa {
+            if b == b'.' {
+                seen_point = true;
+            } else if b == b'0' && d.len == 0 {
+                d.exponent -= seen_point as i32;
+            } else {
+                d.digits[d.len] = b;
+                d.len += 1;
+                d.exponent += !seen_point as i32;
+            }
+        }
+        while d.len > 1 && d.digits[d.len - 1] == b'0' {
+            d.len -= 1;
+        }
+        d
+    }
+
+    /// Rounded to `n` significant digits, or None when the digits shown
+    /// cannot decide it (a 5 followed by nothing: the double's exact value
+    /// decides, see `write_time`).
+    fn rounded(mut self, n: usize) -> Option<Decimal> {
+        if self.len <= n {
+            return Some(self);
+        }
+        let next = self.digits[n];
+        if next == b'5' && self.len == n + 1 {
+            return None;
+        }
+        self.len = n;
+        if next >= b'5' {
+            let mut i = n;
+            loop {
+                if i == 0 {
+                    // 99..9 rounded up: 1 x 10^(exponent + 1).
+                    self.digits[0] = b'1';
+                    self.len = 1;
+                    self.exponent += 1;
+                    break;
+                }
+                i -= 1;
+                if self.digits[i] == b'9' {
+                    self.len = i;
+                } else {
+                    self.digits[i] += 1;
+                    self.len = i + 1;
+                    break;
+                }
+            }
+        }
+        while self.len > 1 && self.digits[self.len - 1] == b'0' {
+            self.len -= 1;
+        }
+        Some(self)
+    }
+
+    /// As `format_real` lays it out: `{}` for 1e-3 <= |v| < 1e7, `{:e}`
+    /// otherwise.
+    fn write(&self, out: &mut Vec<u8>) {
+        if self.negative {
+            out.push(b'-');
+        }
+        let digits = &self.digits[..self.len];
+        // |v| in [1e-3, 1e7) <=> exponent in [-2, 7].
+        if (-2..=7).contains(&self.exponent) {
+            if self.exponent <= 0 {
+                out.extend_from_slice(b"0.");
+                out.extend(std::iter::repeat_n(b'0', (-self.exponent) as usize));
+                out.extend_from_slice(digits);
+            } else {
+                let e = self.exponent as usize;
+                if digits.len() <= e {
+                    out.extend_from_slice(digits);
+                    out.extend(std::iter::repeat_n(b'0', e - digits.len()));
+                } else {
+                    out.extend_from_slice(&digits[..e]);
+                    out.push(b'.');
+                    out.extend_from_slice(&digits[e..]);
+                }
+            }
+        } else {
+            out.push(digits[0]);
+            if digits.len() > 1 {
+                out.push(b'.');
+                out.extend_from_slice(&digits[1..]);
+            }
+            out.push(b'e');
+            out.extend_from_slice(itoa::Buffer::new().format(self.exponent - 1).as_bytes());
+        }
+    }
+}
+
+fn parse_exponent(text: &[u8]) -> i32 {
+    let (negative, digits) = match text.first() {
+        Some(b'-') => (true, &text[1..]),
+        _ => (false, text),
+    };
+    let e = digits
+        .iter()
+        .fold(0i32, |e, &b| e * 10 + i32::from(b - b'0'));
+    if negative {
+        -e
+    } else {
+        e
+    }
+}
+
+/// Zero, infinities and NaN as `{}` prints them.
+fn special(v: f64) -> Option<&'static [u8]> {
+    if v == 0.0 {
+        Some(if v.is_sign_negative() { b"-0" } else { b"0" })
+    } else if v.is_nan() {
+        Some(b"NaN")
+    } else if v.is_infinite() {
+        Some(if v > 0.0 { b"inf" } else { b"-inf" })
+    } else {
+        None
+    }
+}
+
+/// Formats rows of a CSV into one buffer.
+#[derive(Default)]
+pub struct RowWriter {
+    ryu: ryu::Buffer,
+    pub line: Vec<u8>,
+}
+
+impl RowWriter {
+    /// `v` as `fmi2_export::format_real(v)`.
+    pub fn real(&mut self, v: f64) {
+        match special(v) {
+            Some(text) => self.line.extend_from_slice(text),
+            None => Decimal::of(v, &mut self.ryu).write(&mut self.line),
+        }
+    }
+
+    /// A communication time: rounded to 13 significant digits first, as
+    /// `format_real(format!("{t:.12e}").parse())`, which drops the
+    /// rounding noise of k h (0.049800000000000004) from the column.
+    pub fn time(&mut self, t: f64) {
+        if let Some(text) = special(t) {
+            self.line.extend_from_slice(text);
+            return;
+        }
+        match Decimal::of(t, &mut self.ryu).rounded(13) {
+            Some(d) => d.write(&mut self.line),
+            None => {
+                // A tie in the shown digits: the exact binary value decides.
+                let shown: f64 = format!("{t:.12e}").parse().unwrap_or(t);
+                self.real(shown);
+            }
+        }
+    }
+
+    pub fn value(&mut self, v: &Value) {
+        match *v {
+            Value::Real(x) => self.real(x),
+            Value::Integer(x) => self
+                .line
+                .extend_from_slice(itoa::Buffer::new().format(x).as_bytes()),
+            Value::Boolean(b) => self.line.push(if b { b'1' } else { b'0' }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    fn real(v: f64) -> String {
+        let mut w = RowWriter::default();
+        w.real(v);
+        String::from_utf8(w.line).unwrap()
+    }
+
+    fn time(v: f64) -> String {
+        let mut w = RowWriter::default();
+        w.time(v);
+        String::from_utf8(w.line).unwrap()
+    }
+
+    /// What `run` wrote before, through std's formatting and parsing.
+    fn old_time(t: f64) -> String {
+        fmi2_export::format_real(format!("{t:.12e}").parse().unwrap())
+    }
+
+    #[test]
+    fn reals_read_as_format_real_writes_them() {
+        let fixed = [
+            0.0, -0.0, 1.0, -1.0, 0.1, 0.001, 0.000999, 1e7, 9999999.0, 9999999.5, 1e-3, 100.0,
+            123456.789, 1.5e-5, 2.2250738585072014e-308, 5e-324, f64::MAX, -1e22, 1e21, 0.3,
+            f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 16e6, 4.1667e-5,
+        ];
+        for v in fixed {
+            assert_eq!(real(v), fmi2_export::format_real(v), "{v:e}");
+        }
+        // Every magnitude: random bit patterns.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for _ in 0..200_000 {
+            let v = f64::from_bits(rng.random::<u64>());
+            assert_eq!(real(v), fmi2_export::format_real(v), "{v:e}");
+        }
+        // Values of the magnitudes a run records.
+        for _ in 0..200_000 {
+            let v: f64 = rng.random_range(-1e4..1e4) * 10f64.powi(rng.random_range(-8..9));
+            assert_eq!(real(v), fmi2_export::format_real(v), "{v:e}");
+        }
+    }
+
+    #[test]
+    fn times_read_as_the_rounded_text_of_before() {
+        for (start, h) in [(0.0, 1e-4), (0.0, 1e-3), (0.0, 3e-4), (0.1, 1e-4), (0.0, 0.05), (-0.5, 0.1 / 3.0)] {
+            for k in 0..40_000 {
+                let t = start + k as f64 * h;
+                assert_eq!(time(t), old_time(t), "start {start}, h {h}, k {k}");
+            }
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..100_000 {
+            let t: f64 = rng.random_range(0.0..1e3) * 10f64.powi(rng.random_range(-6..4));
+            assert_eq!(time(t), old_time(t), "{t:e}");
+        }
+        // Carries through the rounding: 0.99999999999999994 -> 1.
+        assert_eq!(time(0.999_999_999_999_999_9), "1");
+        assert_eq!(time(9_999_999.999_999_999), old_time(9_999_999.999_999_999));
+    }
+
+    #[test]
+    fn integers_and_booleans() {
+        let mut w = RowWriter::default();
+        w.value(&Value::Integer(-42));
+        w.line.push(b',');
+        w.value(&Value::Boolean(true));
+        assert_eq!(w.line, b"-42,1");
+    }
+}
