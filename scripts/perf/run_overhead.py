@@ -2,11 +2,14 @@
 process (start, unzip, load, initialise, step, write the CSV to a pipe)
 per step, divided by what a minimal C master (stepbench.c: every FMU's
 fmi2DoStep and the connections' fmi2GetReal/fmi2SetReal, nothing recorded)
-spends per step on the same FMUs, parameter values and connections.
+spends per step on the same FMUs, parameter values and connections. Both
+in CPU time (user + system), which other jobs on a shared machine disturb
+far less than wall time.
 
-Cases: HydraulicForceLoop (dist/HydraulicForceLoop.ssp) and
-HydraulicActuator alone (valve_command 0.05, a 200 N external force), each
-with every output recorded and with one; 30,000 steps of 0.1 ms by default.
+Cases: HydraulicForceLoop (dist/HydraulicForceLoop.ssp, its 100 N step)
+and HydraulicActuator alone (its default inputs, as the issue measured
+it), each with every output recorded and with one; 30,000 steps of 0.1 ms
+by default.
 
     .venv/bin/python scripts/perf/run_overhead.py [--runner BIN ...] [--steps N] [--repeat R]
 
@@ -17,11 +20,11 @@ ratio (target: at most 2). Medians of --repeat runs (default 5).
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import subprocess
 import sys
 import tempfile
-import time
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
@@ -31,7 +34,6 @@ DIST = ROOT / "dist"
 STEP = 1e-4
 SSD = "{http://ssp-standard.org/SSP1/SystemStructureDescription}"
 SSV = "{http://ssp-standard.org/SSP1/SystemStructureParameterValues}"
-ACTUATOR_INPUTS = {"valve_command": 0.05, "external_force": 200.0}
 
 
 def variables(fmu_dir: Path) -> tuple[str, dict[str, tuple[str, int]], list[str]]:
@@ -101,18 +103,23 @@ def plan_of_ssp(ssp: Path, tmp: Path) -> tuple[list[str], list[str]]:
 
 def plan_of_actuator(fmu: Path, tmp: Path) -> tuple[list[str], list[str]]:
     lib, guid, vars_, outputs = unpack_fmu(fmu.read_bytes(), tmp / "plant")
-    lines = [f"fmu plant {lib} {guid} file://{tmp / 'plant' / 'resources'}"]
-    lines += [f"real 0 {vars_[n][1]} {v}" for n, v in ACTUATOR_INPUTS.items()]
-    return lines, outputs
+    return [f"fmu plant {lib} {guid} file://{tmp / 'plant' / 'resources'}"], outputs
 
 
-def median_wall(cmd: list[str], repeat: int) -> float:
-    walls = []
+def median_cpu(cmd: list[str], repeat: int) -> float:
+    """Median CPU time (user + system) of the whole process."""
+    cpus = []
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        walls.append(time.perf_counter() - t0)
-    return statistics.median(walls)
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+        # Read the CSV as a consumer would (a pipe, not a file).
+        while p.stdout.read(1 << 16):
+            pass
+        _, status, usage = os.wait4(p.pid, 0)
+        p.returncode = os.waitstatus_to_exitcode(status)
+        if p.returncode != 0:
+            raise SystemExit(f"{cmd} failed ({p.returncode})")
+        cpus.append(usage.ru_utime + usage.ru_stime)
+    return statistics.median(cpus)
 
 
 def main() -> int:
@@ -131,12 +138,11 @@ def main() -> int:
     ssp, fmu = DIST / "HydraulicForceLoop.ssp", DIST / "HydraulicActuator.fmu"
     loop_plan, loop_outputs = plan_of_ssp(ssp, tmp / "loop")
     act_plan, act_outputs = plan_of_actuator(fmu, tmp / "actuator")
-    sets = ",".join(f"{n}={v}" for n, v in ACTUATOR_INPUTS.items())
     cases = [
         (f"HydraulicForceLoop, every output ({len(loop_outputs)})", loop_plan, [ssp], []),
         ("HydraulicForceLoop, plant.force", loop_plan, [ssp], ["--record", "plant.force"]),
-        (f"HydraulicActuator, every output ({len(act_outputs)})", act_plan, [fmu, "--set", sets], []),
-        ("HydraulicActuator, force", act_plan, [fmu, "--set", sets], ["--record", "force"]),
+        (f"HydraulicActuator, every output ({len(act_outputs)})", act_plan, [fmu], []),
+        ("HydraulicActuator, force", act_plan, [fmu], ["--record", "force"]),
     ]
     c_cost = {}
     for name, plan, _, _ in cases:
@@ -148,16 +154,16 @@ def main() -> int:
                 out = subprocess.run([bench, path], check=True, capture_output=True, text=True).stdout.split()
                 ns.append(float(out[3]))
             c_cost[id(plan)] = statistics.median(ns) * 1e-9
-    print(f"{args.steps} steps of {STEP} s, medians of {args.repeat} runs; "
+    print(f"{args.steps} steps of {STEP} s, CPU time, medians of {args.repeat} runs; "
           "C master = every fmi2DoStep + connections, nothing recorded")
     for runner in runners:
         print(f"\nrunner {runner}")
-        print(f"| case | whole run per step | C master per step | ratio |")
+        print("| case | whole run per step | C master per step | ratio |")
         print("|---|---:|---:|---:|")
         for name, plan, target, extra in cases:
             cmd = [str(runner), "run", str(target[0]), *map(str, target[1:]),
                    "--stop", repr(stop), "--step", repr(STEP), *extra]
-            wall = median_wall(cmd, args.repeat) / args.steps
+            wall = median_cpu(cmd, args.repeat) / args.steps
             c = c_cost[id(plan)]
             print(f"| {name} | {wall * 1e6:.2f} µs | {c * 1e6:.2f} µs | {wall / c:.2f} |")
     return 0

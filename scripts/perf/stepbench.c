@@ -5,7 +5,9 @@
  * compares this with the whole `actuator-fmus run` process.
  *
  *   cc -O2 -o stepbench stepbench.c -ldl
- *   ./stepbench PLAN      -> "steps N ns_per_step X"
+ *   ./stepbench PLAN      -> "steps N ns_per_step X" (CPU time of the steps:
+ *                            the machine is shared, wall time would count
+ *                            other jobs)
  *
  * PLAN, one item a line:
  *   steps N | step H | stop T
@@ -160,7 +162,7 @@ int main(int argc, char **argv) {
         fmus[to_i[k]].set_real(fmus[to_i[k]].c, &to_vr[k], 1, &v);
     }
     struct timespec t0, t1;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t0);
     for (long s = 0; s < steps; s++) {
         double t = s * h;
         for (int i = 0; i < n; i++) check(fmus[i].do_step(fmus[i].c, t, h, 1), "fmi2DoStep");
@@ -169,7 +171,7 @@ int main(int argc, char **argv) {
             fmus[to_i[k]].set_real(fmus[to_i[k]].c, &to_vr[k], 1, &v);
         }
     }
-    clock_gettime(CLOCK_MONOTONIC, &t1);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t1);
     double ns = (t1.tv_sec - t0.tv_sec) * 1e9 + (t1.tv_nsec - t0.tv_nsec);
     for (int i = 0; i < n; i++) {
         fmus[i].terminate(fmus[i].c);

@@ -43,27 +43,58 @@ fn a_failed_run_or_sweep_leaves_the_previous_file_byte_for_byte() {
     let good = std::fs::read(&out).unwrap();
     assert!(good.len() > 10_000, "{} bytes", good.len());
     // The rod as wide as the piston: refused by the plant in initialisation.
-    let o = run(&[ssp, "--set", "plant.rod_diameter=0.05", "--record", "plant.force", "--out", out_s]);
+    let o = run(&[
+        ssp,
+        "--set",
+        "plant.rod_diameter=0.05",
+        "--record",
+        "plant.force",
+        "--out",
+        out_s,
+    ]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert_eq!(std::fs::read(&out).unwrap(), good);
     // A sweep whose metric names no variable: refused before writing.
     let o = common::command(
         "sweep",
-        &[ssp, "--vary", "ctrl.compensation_gain=0,1", "--metric", "final(plant.forse)", "--out", out_s],
+        &[
+            ssp,
+            "--vary",
+            "ctrl.compensation_gain=0,1",
+            "--metric",
+            "final(plant.forse)",
+            "--out",
+            out_s,
+        ],
     );
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).contains("--metric signal plant.forse"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--metric signal plant.forse"),
+        "{}",
+        stderr(&o)
+    );
     assert_eq!(std::fs::read(&out).unwrap(), good);
     // No temporary file stays beside it.
     assert_eq!(listing(dir.path()), ["good.csv"]);
     // A sweep that succeeds replaces it.
     let o = common::command(
         "sweep",
-        &[ssp, "--vary", "ctrl.compensation_gain=0,1", "--metric", "final(plant.force)", "--out", out_s],
+        &[
+            ssp,
+            "--vary",
+            "ctrl.compensation_gain=0,1",
+            "--metric",
+            "final(plant.force)",
+            "--out",
+            out_s,
+        ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&out).unwrap();
-    assert!(text.starts_with("design,ctrl.compensation_gain,final_plant.force"), "{text}");
+    assert!(
+        text.starts_with("design,ctrl.compensation_gain,final_plant.force"),
+        "{text}"
+    );
     assert_eq!(listing(dir.path()), ["good.csv"]);
 }
 
@@ -108,10 +139,17 @@ fn output_interval_rows_are_every_nth_row_of_the_every_step_run() {
     }
     assert!(tenth[301].starts_with("0.3,"), "{}", tenth[301]);
     // Not a multiple of the step: refused, naming both.
-    let o = run(&[dist("HydraulicForceLoop.ssp").to_str().unwrap(), "--output-interval", "1.5e-4"]);
+    let o = run(&[
+        dist("HydraulicForceLoop.ssp").to_str().unwrap(),
+        "--output-interval",
+        "1.5e-4",
+    ]);
     assert_eq!(o.status.code(), Some(1));
     let err = stderr(&o);
-    assert!(err.contains("--output-interval 0.00015") && err.contains("step 0.0001 s"), "{err}");
+    assert!(
+        err.contains("--output-interval 0.00015") && err.contains("step 0.0001 s"),
+        "{err}"
+    );
     assert!(o.stdout.is_empty());
 }
 
@@ -128,8 +166,14 @@ fn set_values_take_the_units_the_variable_declares() {
     assert_eq!(with("plant.supply_pressure=16 MPa"), pa);
     // Not the default: the unit really is converted.
     assert_ne!(with("plant.supply_pressure=100 bar"), pa);
-    assert_eq!(with("plant.supply_pressure=100 bar"), with("plant.supply_pressure=1e7"));
-    assert_eq!(with("plant.rod_diameter=5 mm"), with("plant.rod_diameter=0.005"));
+    assert_eq!(
+        with("plant.supply_pressure=100 bar"),
+        with("plant.supply_pressure=1e7")
+    );
+    assert_eq!(
+        with("plant.rod_diameter=5 mm"),
+        with("plant.rod_diameter=0.005")
+    );
     let o = run(&[
         dist("HydraulicForceLoop.ssp").to_str().unwrap(),
         "--set",
@@ -138,7 +182,10 @@ fn set_values_take_the_units_the_variable_declares() {
     assert_eq!(o.status.code(), Some(1));
     let err = stderr(&o);
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("unknown unit \"psi\"") && err.contains("takes Pa, bar, MPa"), "{err}");
+    assert!(
+        err.contains("unknown unit \"psi\"") && err.contains("takes Pa, bar, MPa"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -146,8 +193,14 @@ fn argument_errors_are_one_line_with_status_1() {
     let ssp = dist("SeaImpedanceLoop.ssp");
     let ssp = ssp.to_str().unwrap();
     let cases: &[(&[&str], &str)] = &[
-        (&["run", ssp, "--step", "-1e-4"], "--step -0.0001: must be a positive number of seconds"),
-        (&["run", ssp, "--stop", "-1"], "--stop -1: must be after the start time"),
+        (
+            &["run", ssp, "--step", "-1e-4"],
+            "--step -0.0001: must be a positive number of seconds",
+        ),
+        (
+            &["run", ssp, "--stop", "-1"],
+            "--stop -1: must be after the start time",
+        ),
         (&["run", ssp, "--stpe", "1e-3"], "did you mean --step"),
         (&["run", ssp, "--step"], "--step"),
         (&["run", ssp, "--step", "fast"], "invalid value 'fast'"),
@@ -163,8 +216,15 @@ fn argument_errors_are_one_line_with_status_1() {
             .unwrap();
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
-        assert_eq!(err.lines().count(), 1, "{args:?}: one line expected:\n{err}");
-        assert!(err.starts_with("error: ") && err.contains(expected), "{args:?}: {expected:?} not in {err}");
+        assert_eq!(
+            err.lines().count(),
+            1,
+            "{args:?}: one line expected:\n{err}"
+        );
+        assert!(
+            err.starts_with("error: ") && err.contains(expected),
+            "{args:?}: {expected:?} not in {err}"
+        );
         assert!(o.stdout.is_empty(), "{args:?}");
     }
     for args in [&["--help"][..], &["run", "--help"], &["--version"]] {
@@ -201,11 +261,18 @@ fn sigterm_removes_the_unpacked_fmus_and_the_temporary_output() {
     // Wait for the three unpacked FMUs and the temporary output file.
     let deadline = Instant::now() + Duration::from_secs(30);
     loop {
-        let unpacked = listing(tmp.path()).iter().filter(|n| n.starts_with("fmi-rs")).count();
+        let unpacked = listing(tmp.path())
+            .iter()
+            .filter(|n| n.starts_with("fmi-rs"))
+            .count();
         if unpacked == 3 && listing(out_dir.path()).len() == 1 {
             break;
         }
-        assert!(Instant::now() < deadline, "no run started: {:?}", listing(tmp.path()));
+        assert!(
+            Instant::now() < deadline,
+            "no run started: {:?}",
+            listing(tmp.path())
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
     std::thread::sleep(Duration::from_millis(200));
@@ -223,7 +290,15 @@ fn sigterm_removes_the_unpacked_fmus_and_the_temporary_output() {
 #[test]
 fn a_step_that_does_not_divide_the_run_says_how_it_ends() {
     let fmu = dist("SeaPlant.fmu");
-    let o = run(&[fmu.to_str().unwrap(), "--stop", "0.25", "--step", "0.1", "--record", "joint_angle"]);
+    let o = run(&[
+        fmu.to_str().unwrap(),
+        "--stop",
+        "0.25",
+        "--step",
+        "0.1",
+        "--record",
+        "joint_angle",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let err = stderr(&o);
     assert!(
@@ -231,9 +306,21 @@ fn a_step_that_does_not_divide_the_run_says_how_it_ends() {
         "{err}"
     );
     let text = String::from_utf8(o.stdout).unwrap();
-    let times: Vec<&str> = text.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    let times: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
     assert_eq!(times, ["0", "0.1", "0.2", "0.25"]);
     // A step that divides the run says nothing of the kind.
-    let o = run(&[fmu.to_str().unwrap(), "--stop", "0.3", "--step", "0.1", "--record", "joint_angle"]);
+    let o = run(&[
+        fmu.to_str().unwrap(),
+        "--stop",
+        "0.3",
+        "--step",
+        "0.1",
+        "--record",
+        "joint_angle",
+    ]);
     assert!(!stderr(&o).contains("shortened"), "{}", stderr(&o));
 }

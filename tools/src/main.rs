@@ -109,7 +109,18 @@ fn argument_error(e: clap::Error) -> ExitCode {
     let first = text.lines().next().unwrap_or("invalid arguments");
     let first = first.strip_prefix("error: ").unwrap_or(first);
     let mut line = first.to_string();
-    for kind in [ContextKind::SuggestedArg, ContextKind::SuggestedSubcommand, ContextKind::SuggestedValue] {
+    // "the following required arguments were not provided:" and their names.
+    if let (true, Some(ContextValue::Strings(names))) =
+        (line.ends_with(':'), e.get(ContextKind::InvalidArg))
+    {
+        line.push(' ');
+        line.push_str(&names.join(", "));
+    }
+    for kind in [
+        ContextKind::SuggestedArg,
+        ContextKind::SuggestedSubcommand,
+        ContextKind::SuggestedValue,
+    ] {
         match e.get(kind) {
             Some(ContextValue::String(s)) => line.push_str(&format!(" (did you mean {s}?)")),
             Some(ContextValue::Strings(v)) if !v.is_empty() => {

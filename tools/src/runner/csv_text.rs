@@ -143,6 +143,29 @@ fn parse_exponent(text: &[u8]) -> i32 {
     }
 }
 
+/// Whether the exact value of a finite `v` has at most 18 significant
+/// digits, so that it may lie halfway between two shortest decimals of 17
+/// or fewer (2086845729129147.25, 0.5 ...): few fractional bits for its
+/// size. Conservative: a lower bound of log10 |v|.
+fn may_tie(v: f64) -> bool {
+    let bits = v.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    if biased == 0 {
+        // Subnormal: over a thousand fractional bits.
+        return false;
+    }
+    let mantissa = (bits & ((1 << 52) - 1)) | (1 << 52);
+    // |v| = mantissa 2^e; fractional bits of the exact value:
+    let e = biased - 1075;
+    let fractional = -(e + mantissa.trailing_zeros() as i32);
+    if fractional <= 0 {
+        // An integer: its last digit is even or it has at most 16 digits.
+        return false;
+    }
+    let log10_lower = ((e + 52) as f64 * std::f64::consts::LOG10_2).floor() as i32 - 1;
+    fractional + log10_lower + 1 <= 18
+}
+
 /// Zero, infinities and NaN as `{}` prints them.
 fn special(v: f64) -> Option<&'static [u8]> {
     if v == 0.0 {
@@ -161,14 +184,49 @@ fn special(v: f64) -> Option<&'static [u8]> {
 pub struct RowWriter {
     ryu: ryu::Buffer,
     pub line: Vec<u8>,
+    /// Per column: the last value's bits and text (a signal that holds
+    /// its value is copied, not formatted again).
+    last: Vec<(u64, Text)>,
+}
+
+/// A formatted number: at most 24 bytes (`-2.2250738585072014e-308`).
+#[derive(Clone, Copy)]
+struct Text {
+    bytes: [u8; 32],
+    len: u8,
 }
 
 impl RowWriter {
     /// `v` as `fmi2_export::format_real(v)`.
     pub fn real(&mut self, v: f64) {
-        match special(v) {
-            Some(text) => self.line.extend_from_slice(text),
-            None => Decimal::of(v, &mut self.ryu).write(&mut self.line),
+        if let Some(text) = special(v) {
+            self.line.extend_from_slice(text);
+            return;
+        }
+        let a = v.abs();
+        if may_tie(v) {
+            // Two shortest decimals may be equally close: ryu takes the
+            // even last digit, std (and so every CSV before) the upper one.
+            use std::io::Write;
+            let _ = if (1e-3..1e7).contains(&a) {
+                write!(self.line, "{v}")
+            } else {
+                write!(self.line, "{v:e}")
+            };
+            return;
+        }
+        // Where ryu lays a number out as format_real does (it writes
+        // decimals for 1e-5 <= |v| < 1e16, `1.5e-7` outside), its text is
+        // taken as it is, less the ".0" of whole numbers.
+        if (1e-3..1e7).contains(&a) {
+            let text = self.ryu.format_finite(v).as_bytes();
+            let text = text.strip_suffix(b".0").unwrap_or(text);
+            self.line.extend_from_slice(text);
+        } else if !(1e-5..1e16).contains(&a) {
+            self.line
+                .extend_from_slice(self.ryu.format_finite(v).as_bytes());
+        } else {
+            Decimal::of(v, &mut self.ryu).write(&mut self.line);
         }
     }
 
@@ -190,7 +248,32 @@ impl RowWriter {
         }
     }
 
-    pub fn value(&mut self, v: &Value) {
+    /// Column `column`'s value.
+    pub fn value(&mut self, column: usize, v: &Value) {
+        let bits = match *v {
+            Value::Real(x) => x.to_bits(),
+            Value::Integer(x) => x as u64,
+            Value::Boolean(b) => b as u64,
+        };
+        if self.last.len() <= column {
+            self.last.resize(
+                column + 1,
+                (
+                    u64::MAX,
+                    Text {
+                        bytes: [0; 32],
+                        len: 0,
+                    },
+                ),
+            );
+        }
+        let (last_bits, text) = &self.last[column];
+        if *last_bits == bits && text.len > 0 {
+            self.line
+                .extend_from_slice(&text.bytes[..text.len as usize]);
+            return;
+        }
+        let start = self.line.len();
         match *v {
             Value::Real(x) => self.real(x),
             Value::Integer(x) => self
@@ -198,6 +281,14 @@ impl RowWriter {
                 .extend_from_slice(itoa::Buffer::new().format(x).as_bytes()),
             Value::Boolean(b) => self.line.push(if b { b'1' } else { b'0' }),
         }
+        let written = &self.line[start..];
+        let mut text = Text {
+            bytes: [0; 32],
+            len: written.len().min(32) as u8,
+        };
+        text.bytes[..text.len as usize].copy_from_slice(&written[..text.len as usize]);
+        // NaN's bits may repeat with another payload: fine, the text is NaN.
+        self.last[column] = (if written.len() <= 32 { bits } else { u64::MAX }, text);
     }
 }
 
@@ -226,19 +317,53 @@ mod tests {
     #[test]
     fn reals_read_as_format_real_writes_them() {
         let fixed = [
-            0.0, -0.0, 1.0, -1.0, 0.1, 0.001, 0.000999, 1e7, 9999999.0, 9999999.5, 1e-3, 100.0,
-            123456.789, 1.5e-5, 2.2250738585072014e-308, 5e-324, f64::MAX, -1e22, 1e21, 0.3,
-            f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 16e6, 4.1667e-5,
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            0.001,
+            0.000999,
+            1e7,
+            9999999.0,
+            9999999.5,
+            1e-3,
+            100.0,
+            123456.789,
+            1.5e-5,
+            2.2250738585072014e-308,
+            5e-324,
+            f64::MAX,
+            -1e22,
+            1e21,
+            0.3,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            16e6,
+            4.1667e-5,
         ];
         for v in fixed {
             assert_eq!(real(v), fmi2_export::format_real(v), "{v:e}");
         }
-        // Every magnitude: random bit patterns.
+        // Every magnitude: random bit patterns, and ties (an exact value
+        // halfway between two shortest decimals, where ryu and std differ).
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        for _ in 0..200_000 {
+        for _ in 0..1_000_000 {
             let v = f64::from_bits(rng.random::<u64>());
             assert_eq!(real(v), fmi2_export::format_real(v), "{v:e}");
         }
+        for v in [
+            2086845729129147.25,
+            78449883392237.125,
+            932599903106.53125,
+            0.5,
+            100.5,
+        ] {
+            assert!(may_tie(v), "{v}");
+            assert_eq!(real(v), fmi2_export::format_real(v), "{v:e}");
+        }
+        assert!(!may_tie(0.1) && !may_tie(16e6) && !may_tie(1.6e7 + 1e-6));
         // Values of the magnitudes a run records.
         for _ in 0..200_000 {
             let v: f64 = rng.random_range(-1e4..1e4) * 10f64.powi(rng.random_range(-8..9));
@@ -248,7 +373,14 @@ mod tests {
 
     #[test]
     fn times_read_as_the_rounded_text_of_before() {
-        for (start, h) in [(0.0, 1e-4), (0.0, 1e-3), (0.0, 3e-4), (0.1, 1e-4), (0.0, 0.05), (-0.5, 0.1 / 3.0)] {
+        for (start, h) in [
+            (0.0, 1e-4),
+            (0.0, 1e-3),
+            (0.0, 3e-4),
+            (0.1, 1e-4),
+            (0.0, 0.05),
+            (-0.5, 0.1 / 3.0),
+        ] {
             for k in 0..40_000 {
                 let t = start + k as f64 * h;
                 assert_eq!(time(t), old_time(t), "start {start}, h {h}, k {k}");
@@ -267,9 +399,22 @@ mod tests {
     #[test]
     fn integers_and_booleans() {
         let mut w = RowWriter::default();
-        w.value(&Value::Integer(-42));
+        w.value(0, &Value::Integer(-42));
         w.line.push(b',');
-        w.value(&Value::Boolean(true));
+        w.value(1, &Value::Boolean(true));
         assert_eq!(w.line, b"-42,1");
+    }
+
+    #[test]
+    fn a_held_value_is_written_as_before() {
+        let mut w = RowWriter::default();
+        for v in [0.25, 0.25, -3.5e-9, -3.5e-9, 0.25, 1e300, 1e300] {
+            w.line.clear();
+            w.value(0, &Value::Real(v));
+            assert_eq!(
+                String::from_utf8(w.line.clone()).unwrap(),
+                fmi2_export::format_real(v)
+            );
+        }
     }
 }

@@ -73,9 +73,9 @@ pub fn run(args: &RunArgs) -> Result<()> {
         &mut |time, values| {
             row.line.clear();
             row.time(time);
-            for v in values {
+            for (column, v) in values.iter().enumerate() {
                 row.line.push(b',');
-                row.value(v);
+                row.value(column, v);
             }
             row.line.push(b'\n');
             out.write_all(&row.line)?;

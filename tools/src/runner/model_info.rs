@@ -93,7 +93,10 @@ impl ModelInfo {
             .unwrap_or_default();
         let units = md.unit_definitions.map(|u| u.unit).unwrap_or_default();
         let display_units = |unit: &Option<String>| -> Vec<DisplayUnit> {
-            let Some(def) = unit.as_ref().and_then(|u| units.iter().find(|d| &d.name == u)) else {
+            let Some(def) = unit
+                .as_ref()
+                .and_then(|u| units.iter().find(|d| &d.name == u))
+            else {
                 return Vec::new();
             };
             def.display_unit
@@ -316,7 +319,10 @@ mod tests {
         assert_eq!(md.var("start_time").unwrap().unit.as_deref(), Some("s"));
         assert_eq!(md.var("signal").unwrap().unit, None);
         let ms = &md.var("start_time").unwrap().display_units;
-        assert!(ms.iter().any(|d| d.name == "ms" && d.factor == "1000"), "{ms:?}");
+        assert!(
+            ms.iter().any(|d| d.name == "ms" && d.factor == "1000"),
+            "{ms:?}"
+        );
         assert_eq!(md.var("signal").unwrap().causality, "output");
         assert_eq!(md.experiment.step, Some(1e-4));
         assert!(md.can_get_and_set_state);

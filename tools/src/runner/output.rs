@@ -37,7 +37,8 @@ impl Output {
             )));
         };
         if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
-            let file = File::create(path).with_context(|| format!("cannot open {}", path.display()))?;
+            let file =
+                File::create(path).with_context(|| format!("cannot open {}", path.display()))?;
             return Ok(Output::Device(BufWriter::with_capacity(BUFFER, file)));
         }
         let dir = match path.parent() {

@@ -34,8 +34,8 @@ use super::designs::{self, Designs};
 use super::inputs::Inputs;
 use super::master::{self, FirstInputs, Plan, Probe};
 use super::metrics::{self, MetricSpec};
-use super::system::{self, System};
 use super::output::Output as OutputFile;
+use super::system::{self, System};
 use super::values::Value;
 use super::{fmu_log, interrupt, SimArgs};
 
@@ -51,10 +51,10 @@ pub struct SweepArgs {
     #[arg(long = "vary", value_name = "COMPONENT.VARIABLE[,...]=VALUES")]
     pub vary: Vec<String>,
     /// A Latin hypercube of N designs over the --vary ranges (instead of the grid).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub samples: Option<usize>,
     /// Seed of the Latin hypercube.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub seed: u64,
     /// A metric column: [NAME=]KIND(SIGNAL[,REFERENCE]) with KIND final,
     /// peak, max, min, overshoot, rise_time, settling_time, settled or
@@ -64,7 +64,7 @@ pub struct SweepArgs {
     #[command(flatten)]
     pub sim: SimArgs,
     /// Worker threads (default: available parallelism).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub threads: Option<usize>,
     /// Run only designs START..END (0-based, END excluded) of the design
     /// list, for splitting a sweep over processes or machines.

@@ -23,7 +23,9 @@ pub fn split(text: &str) -> (&str, Option<&str>) {
     let end = (1..=t.len())
         .rev()
         .filter(|&i| t.is_char_boundary(i))
-        .find(|&i| t[..i].parse::<f64>().is_ok() && t[..i].bytes().all(|b| b"0123456789+-.eE".contains(&b)))
+        .find(|&i| {
+            t[..i].parse::<f64>().is_ok() && t[..i].bytes().all(|b| b"0123456789+-.eE".contains(&b))
+        })
         .unwrap_or(t.len());
     if end == t.len() || end == 0 {
         (t, None)
@@ -44,7 +46,9 @@ fn exact(text: &str) -> Option<BigRational> {
         _ => (false, mantissa),
     };
     let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
-    if int.is_empty() && frac.is_empty() || !(int.bytes().chain(frac.bytes())).all(|b| b.is_ascii_digit()) {
+    if int.is_empty() && frac.is_empty()
+        || !(int.bytes().chain(frac.bytes())).all(|b| b.is_ascii_digit())
+    {
         return None;
     }
     let digits: BigInt = format!("{int}{frac}").parse().ok()?;
@@ -71,7 +75,10 @@ fn choices(var: &VarInfo) -> Vec<&str> {
 /// `number` given in `unit`, as a value of `var` in its own unit.
 pub fn convert(var: &VarInfo, number: &str, unit: &str) -> Result<f64> {
     let Some(own) = &var.unit else {
-        bail!("{} has no unit: give a plain number, not {unit:?}", var.name);
+        bail!(
+            "{} has no unit: give a plain number, not {unit:?}",
+            var.name
+        );
     };
     let plain = || -> Result<f64> {
         match number.parse::<f64>() {
@@ -121,7 +128,11 @@ mod tests {
             variability: "continuous".into(),
             ty: VarType::Real,
             unit: Some("Pa".into()),
-            display_units: vec![unit("bar", "1e-5", "0"), unit("MPa", "1e-6", "0"), unit("degX", "2", "-10")],
+            display_units: vec![
+                unit("bar", "1e-5", "0"),
+                unit("MPa", "1e-6", "0"),
+                unit("degX", "2", "-10"),
+            ],
             items: Vec::new(),
         }
     }
@@ -159,7 +170,10 @@ mod tests {
         };
         assert_eq!(convert(&q, "10", "l/min").unwrap(), 1.0 / 6000.0);
         let msg = format!("{}", convert(&p, "160", "psi").unwrap_err());
-        assert!(msg.contains("supply_pressure takes Pa, bar, MPa, degX"), "{msg}");
+        assert!(
+            msg.contains("supply_pressure takes Pa, bar, MPa, degX"),
+            "{msg}"
+        );
         assert!(convert(&p, "x", "bar").is_err());
         let none = VarInfo { unit: None, ..p };
         assert!(format!("{}", convert(&none, "1", "bar").unwrap_err()).contains("no unit"));
