@@ -2,9 +2,11 @@
 process (start, unzip, load, initialise, step, write the CSV to a pipe)
 per step, divided by what a minimal C master (stepbench.c: every FMU's
 fmi2DoStep and the connections' fmi2GetReal/fmi2SetReal, nothing recorded)
-spends per step on the same FMUs, parameter values and connections. Both
-in CPU time (user + system), which other jobs on a shared machine disturb
-far less than wall time.
+spends per step on the same FMUs, parameter values and connections: its
+steps alone (the doStep cost) and its whole process (with the FMUs'
+instantiation and initialisation, where the controllers tune). All in CPU
+time (user + system), which other jobs on a shared machine disturb far
+less than wall time.
 
 Cases: HydraulicForceLoop (dist/HydraulicForceLoop.ssp, its 100 N step)
 and HydraulicActuator alone (its default inputs, as the issue measured
@@ -13,8 +15,9 @@ by default.
 
     .venv/bin/python scripts/perf/run_overhead.py [--runner BIN ...] [--steps N] [--repeat R]
 
-Prints one table per runner binary: whole run per step, C master per step,
-ratio (target: at most 2). Medians of --repeat runs (default 5).
+Prints one table per runner binary: whole run per step, the C master's
+steps and whole process per step, and the run's ratios to them (target: at
+most 2). Medians of --repeat runs (default 5).
 """
 
 from __future__ import annotations
@@ -114,6 +117,7 @@ def median_cpu(cmd: list[str], repeat: int) -> float:
         # Read the CSV as a consumer would (a pipe, not a file).
         while p.stdout.read(1 << 16):
             pass
+        p.stdout.close()
         _, status, usage = os.wait4(p.pid, 0)
         p.returncode = os.waitstatus_to_exitcode(status)
         if p.returncode != 0:
@@ -153,19 +157,21 @@ def main() -> int:
             for _ in range(args.repeat):
                 out = subprocess.run([bench, path], check=True, capture_output=True, text=True).stdout.split()
                 ns.append(float(out[3]))
-            c_cost[id(plan)] = statistics.median(ns) * 1e-9
+            whole = median_cpu([str(bench), str(path)], args.repeat) / args.steps
+            c_cost[id(plan)] = (statistics.median(ns) * 1e-9, whole)
     print(f"{args.steps} steps of {STEP} s, CPU time, medians of {args.repeat} runs; "
           "C master = every fmi2DoStep + connections, nothing recorded")
     for runner in runners:
         print(f"\nrunner {runner}")
-        print("| case | whole run per step | C master per step | ratio |")
-        print("|---|---:|---:|---:|")
+        print("| case | run, whole process | C master, steps | ratio | C master, whole process | ratio |")
+        print("|---|---:|---:|---:|---:|---:|")
         for name, plan, target, extra in cases:
             cmd = [str(runner), "run", str(target[0]), *map(str, target[1:]),
                    "--stop", repr(stop), "--step", repr(STEP), *extra]
             wall = median_cpu(cmd, args.repeat) / args.steps
-            c = c_cost[id(plan)]
-            print(f"| {name} | {wall * 1e6:.2f} µs | {c * 1e6:.2f} µs | {wall / c:.2f} |")
+            c, c_whole = c_cost[id(plan)]
+            print(f"| {name} | {wall * 1e6:.2f} µs | {c * 1e6:.2f} µs | {wall / c:.2f} "
+                  f"| {c_whole * 1e6:.2f} µs | {wall / c_whole:.2f} |")
     return 0
 
 
