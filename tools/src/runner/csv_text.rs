@@ -163,7 +163,7 @@ fn may_tie(v: f64) -> bool {
         return false;
     }
     let log10_lower = ((e + 52) as f64 * std::f64::consts::LOG10_2).floor() as i32 - 1;
-    fractional + log10_lower + 1 <= 18
+    fractional + log10_lower < 18
 }
 
 /// Zero, infinities and NaN as `{}` prints them.
@@ -354,9 +354,9 @@ mod tests {
             assert_eq!(real(v), fmi2_export::format_real(v), "{v:e}");
         }
         for v in [
-            2086845729129147.25,
-            78449883392237.125,
-            932599903106.53125,
+            2_086_845_729_129_147.0 + 0.25,
+            78_449_883_392_237.0 + 0.125,
+            932_599_903_106.5 + 0.031_25,
             0.5,
             100.5,
         ] {
