@@ -7,7 +7,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use tempfile::NamedTempFile;
 
 use super::interrupt::{self, Tracked};
@@ -36,7 +36,10 @@ impl Output {
                 std::io::stdout(),
             )));
         };
-        if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+        if path.is_dir() {
+            bail!("cannot create {}: it is a directory", path.display());
+        }
+        if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
             let file =
                 File::create(path).with_context(|| format!("cannot open {}", path.display()))?;
             return Ok(Output::Device(BufWriter::with_capacity(BUFFER, file)));
@@ -147,6 +150,9 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "after\n");
         // No temporary file left beside it.
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+        // A directory is refused before anything runs.
+        let msg = format!("{}", Output::open(Some(dir.path())).err().unwrap());
+        assert!(msg.contains("it is a directory"), "{msg}");
         // A device is written, not replaced.
         let null = Path::new("/dev/null");
         if null.exists() {
