@@ -17,7 +17,8 @@ by default.
 
 Prints one table per runner binary: whole run per step, the C master's
 steps and whole process per step, and the run's ratios to them (target: at
-most 2). Medians of --repeat runs (default 5).
+most 2); then the run's split into a fixed cost (the same run with one
+step) and the cost of a step beyond it. Medians of --repeat runs (default 5).
 """
 
 from __future__ import annotations
@@ -163,6 +164,7 @@ def main() -> int:
           "C master = every fmi2DoStep + connections, nothing recorded")
     for runner in runners:
         print(f"\nrunner {runner}")
+        split = []
         print("| case | run, whole process | C master, steps | ratio | C master, whole process | ratio |")
         print("|---|---:|---:|---:|---:|---:|")
         for name, plan, target, extra in cases:
@@ -172,6 +174,10 @@ def main() -> int:
             c, c_whole = c_cost[id(plan)]
             print(f"| {name} | {wall * 1e6:.2f} µs | {c * 1e6:.2f} µs | {wall / c:.2f} "
                   f"| {c_whole * 1e6:.2f} µs | {wall / c_whole:.2f} |")
+            one = cmd[:cmd.index("--stop") + 1] + [repr(STEP)] + cmd[cmd.index("--stop") + 2:]
+            fixed = median_cpu(one, args.repeat)
+            split.append(f"{name}: fixed {fixed * 1e3:.1f} ms, then {(wall * args.steps - fixed) / args.steps * 1e6:.2f} µs a step")
+        print("\n".join(["", *split]))
     return 0
 
 
