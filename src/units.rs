@@ -94,8 +94,20 @@ pub const RADIAN_PER_SECOND: Unit = unit(
         du("rpm", 60.0 / (2.0 * std::f64::consts::PI)),
     ],
 );
-pub const RADIAN: Unit = unit("rad", "Angle", [0, 0, 0, 0, 0, 0, 0, 1], &[du("deg", DEG)]);
-pub const NEWTON_METRE: Unit = unit("N.m", "Torque", [1, 2, -2, 0, 0, 0, 0, 0], &[]);
+// arcmin: harmonic-drive catalogues give torsion and hysteresis in it.
+pub const RADIAN: Unit = unit(
+    "rad",
+    "Angle",
+    [0, 0, 0, 0, 0, 0, 0, 1],
+    &[du("deg", DEG), du("arcmin", DEG * 60.0)],
+);
+// N.cm: catalogues give the no-load running and starting torques in it.
+pub const NEWTON_METRE: Unit = unit(
+    "N.m",
+    "Torque",
+    [1, 2, -2, 0, 0, 0, 0, 0],
+    &[du("N.cm", 100.0)],
+);
 pub const NEWTON_METRE_PER_RADIAN: Unit = unit(
     "N.m/rad",
     "RotationalSpringConstant",
@@ -113,6 +125,29 @@ pub const KILOGRAM_SQUARE_METRE: Unit =
 pub const VOLT: Unit = unit("V", "Voltage", [1, 2, -3, -1, 0, 0, 0, 0], &[]);
 pub const AMPERE: Unit = unit("A", "Current", [0, 0, 0, 1, 0, 0, 0, 0], &[]);
 pub const OHM: Unit = unit("Ohm", "Resistance", [1, 2, -3, -2, 0, 0, 0, 0], &[]);
+pub const HENRY: Unit = unit(
+    "H",
+    "Inductance",
+    [1, 2, -2, -2, 0, 0, 0, 0],
+    &[du("mH", 1e3)],
+);
+pub const KELVIN: Unit = unit(
+    "K",
+    "ThermodynamicTemperature",
+    [0, 0, 0, 0, 1, 0, 0, 0],
+    &[DisplayUnit {
+        name: "degC",
+        factor: 1.0,
+        offset: -273.15,
+    }],
+);
+pub const KELVIN_PER_WATT: Unit = unit("K/W", "ThermalResistance", [-1, -2, 3, 0, 1, 0, 0, 0], &[]);
+pub const PER_KELVIN: Unit = unit(
+    "1/K",
+    "LinearTemperatureCoefficient",
+    [0, 0, 0, 0, -1, 0, 0, 0],
+    &[],
+);
 pub const NEWTON_METRE_PER_AMPERE: Unit =
     unit("N.m/A", "TorqueConstant", [1, 2, -2, -1, 0, 0, 0, 0], &[]);
 pub const VOLT_SECOND_PER_RADIAN: Unit = unit(

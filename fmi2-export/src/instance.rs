@@ -532,6 +532,12 @@ impl<M: FmuModel> Instance<M> {
                     )));
                 }
                 self.sim.time = current + step;
+                if let Some(warning) = self.sim.model.take_warning() {
+                    self.logger.log(
+                        Level::Warning,
+                        &format!("fmi2DoStep at t = {current}: {warning}"),
+                    );
+                }
                 Ok(())
             }
             Err(e) => {

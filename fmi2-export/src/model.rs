@@ -98,4 +98,10 @@ pub trait FmuModel: Clone + Default + Serialize + DeserializeOwned + Send + 'sta
     /// whose outputs at initialisation depend on the time (a reference
     /// signal); `initialize` runs after it.
     fn set_start_time(&mut self, _time: f64) {}
+
+    /// A warning the last `do_step` raised (a limit crossed), taken once:
+    /// the runtime logs it in the category logStatusWarning.
+    fn take_warning(&mut self) -> Option<String> {
+        None
+    }
 }

@@ -2,13 +2,13 @@
 //! `actuator-fmus model-description` from the declarations; do not edit
 //! (`actuator-fmus model-description --check` fails when it is stale).
 
-pub const ELECTRIC_ACTUATOR: &str = "{066be560-de5d-5ca0-9741-91597decd5e3}";
-pub const ELECTRIC_TORQUE_CONTROLLER: &str = "{16560c80-7eaf-566a-beff-351961ccff73}";
+pub const ELECTRIC_ACTUATOR: &str = "{1ad1ef7a-8853-5baf-bad7-3909eba1f782}";
+pub const ELECTRIC_TORQUE_CONTROLLER: &str = "{670bbcc1-2153-5101-bcd8-ea9719549500}";
 pub const HYDRAULIC_ACTUATOR: &str = "{26c8d16f-7053-5e68-b73d-ad122fb5d827}";
 pub const HYDRAULIC_CYLINDER: &str = "{abfb47ba-0204-5185-9068-1795e3d4c542}";
-pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{060bf652-4b40-5399-aa62-e177da5e7a5d}";
+pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{f3e8ce12-0ca3-54b7-830a-021dedbe9c9d}";
 pub const HYDRAULIC_POWER_UNIT: &str = "{ebc89d13-fade-59e8-b43e-437d8a44b4ad}";
 pub const LOAD_MASS: &str = "{36d643bc-3cc8-58e7-97d3-842f2d3941e9}";
 pub const REFERENCE_SIGNAL: &str = "{edf25aa4-1440-589a-a25e-1fde335da4c2}";
-pub const SEA_IMPEDANCE_CONTROLLER: &str = "{f2e38a69-b26f-5f42-a9d2-cae0fbe79dab}";
-pub const SEA_PLANT: &str = "{69f3d05c-4f00-5d36-933a-b800e303f8a5}";
+pub const SEA_IMPEDANCE_CONTROLLER: &str = "{27d1d484-4134-53b0-aba7-f0a33cc9a7a6}";
+pub const SEA_PLANT: &str = "{c7828786-584b-58a8-9a09-a79dc3641f0c}";

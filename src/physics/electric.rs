@@ -11,8 +11,13 @@
 //!   integrated as H(6):  T_l' = K_te (w_m / N - w_l)
 //!
 //! The electrical (inductive) dynamics are neglected, as in the paper.
+//! The effects beyond the paper (inductance, current loop and limits,
+//! catalogue stiffness, hysteresis, friction, mesh efficiency, heating) are
+//! [`super::drive`]'s; with all of them off these equations apply as they are.
 
 use serde::{Deserialize, Serialize};
+
+use super::drive::{self, DriveState, Effects};
 
 /// Parameters, SI units; names as in docs/model-reference.md. Each one's
 /// range (inertias, gear ratio, ... > 0; dampings and back-emf >= 0) is
@@ -100,5 +105,49 @@ impl Parameters {
             (self.torque_constant * i - self.motor_damping * w_m - t_l / n) / self.motor_inertia;
         let dw_l = (t_l - self.load_damping * w_l + u.external_torque) / self.load_inertia;
         [dt_l, dw_m, w_l, dw_l]
+    }
+}
+
+/// ElectricActuator's state with effects ([`super::drive`]): the drive's
+/// five states, then the load angle and velocity.
+pub type LoadedState = [f64; 7];
+pub const LOAD_ANGLE: usize = 5;
+pub const LOAD_VELOCITY: usize = 6;
+
+/// The drive's part of a [`LoadedState`].
+pub fn drive_part(x: &LoadedState) -> DriveState {
+    [x[0], x[1], x[2], x[3], x[4]]
+}
+
+impl Parameters {
+    /// Right-hand side with the effects: the drive of [`Effects::rates`]
+    /// and the load J_l w_l' = T_tr - B_l w_l + T_ext; `r` = R(T_w).
+    pub fn loaded_derivatives(
+        &self,
+        e: &Effects,
+        u: &drive::Inputs,
+        external_torque: f64,
+        r: f64,
+        x: &LoadedState,
+    ) -> LoadedState {
+        let w_l = x[LOAD_VELOCITY];
+        let q = e.rates(self, u, r, &drive_part(x), w_l);
+        let dw_l =
+            (q.transmitted_torque - self.load_damping * w_l + external_torque) / self.load_inertia;
+        let [a, b, c, d, f] = q.d;
+        [a, b, c, d, f, w_l, dw_l]
+    }
+
+    /// The stiff diagonal of [`Self::loaded_derivatives`] (the load's
+    /// damping B_l / J_l is not stiff).
+    pub fn loaded_stiff_diagonal(
+        &self,
+        e: &Effects,
+        u: &drive::Inputs,
+        r: f64,
+        x: &LoadedState,
+    ) -> LoadedState {
+        let [a, b, c, d, f] = e.stiff_diagonal(self, u, r, &drive_part(x), x[LOAD_VELOCITY]);
+        [a, b, c, d, f, 0.0, 0.0]
     }
 }

@@ -1,5 +1,6 @@
 //! Plant physics, free of any FMI types.
 
+pub mod drive;
 pub mod electric;
 pub mod fluid;
 pub mod friction;
