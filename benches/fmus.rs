@@ -5,7 +5,8 @@
 //! 0.1 ms, Jacobi, in process); HydraulicActuator with every effect on, and
 //! its integrators (Dormand–Prince, ROS34PW2, the ode_solvers crate's
 //! Dopri5) on the same equations near standstill, where friction makes them
-//! stiff. See docs/performance.md for the figures.
+//! stiff; ElectricActuator with every effect of its drive on. See
+//! docs/performance.md for the figures.
 
 use std::ffi::CString;
 use std::ptr::null_mut;
@@ -18,7 +19,7 @@ use actuator_fmus::fmi2::{BaseType, Causality, FmuModel, Instance, Kind};
 use actuator_fmus::fmi_sys::fmi2::*;
 use actuator_fmus::models::hydraulic_actuator::TOLERANCES;
 use actuator_fmus::models::{
-    for_each_fmu, FmuVisitor, HydraulicActuator, HydraulicForceController,
+    for_each_fmu, ElectricActuator, FmuVisitor, HydraulicActuator, HydraulicForceController,
 };
 use actuator_fmus::physics::hydraulic::Inputs;
 use actuator_fmus::solver::{self, rosenbrock, StepControl};
@@ -128,6 +129,7 @@ fn bench_round_trip<M: FmuModel>(c: &mut Criterion, amplitude: f64) {
 }
 
 type Ct = HydraulicForceController;
+type El = ElectricActuator;
 type Pl = HydraulicActuator;
 type Pair = (Box<Instance<Ct>>, Box<Instance<Pl>>);
 
@@ -312,6 +314,65 @@ fn bench_every_effect(c: &mut Criterion) {
     }
 }
 
+/// ElectricActuator with every effect of its drive on: 0.5 mH winding in
+/// current mode (2 kHz loop), 20 A limit, the three stiffness regions,
+/// 1 arcmin hysteresis, 5 / 8 N.cm no-load running / starting torque,
+/// 80 % mesh efficiency, copper's temperature coefficient.
+const ELECTRIC_EVERY_EFFECT: [(&str, f64); 10] = [
+    ("winding_inductance", 0.5e-3),
+    ("current_limit", 20.0),
+    ("torque_t1", 15.0),
+    ("torque_t2", 40.0),
+    ("stiffness_k2", 3.5e4),
+    ("stiffness_k3", 4.5e4),
+    ("hysteresis_loss", 2.9089e-4),
+    ("no_load_running_torque", 0.05),
+    ("no_load_starting_torque", 0.08),
+    ("gear_efficiency", 0.8),
+];
+
+fn electric_instance(every_effect: bool) -> Box<Instance<El>> {
+    let mut inst = Instance::<El>::in_process("bench");
+    inst.enter_initialization_mode().unwrap();
+    if every_effect {
+        for (name, x) in ELECTRIC_EVERY_EFFECT
+            .iter()
+            .chain(&[("resistance_temperature_coefficient", 3.93e-3)])
+        {
+            inst.set(BaseType::Real, &[vr::<El>(name)], |_| Value::Real(*x))
+                .unwrap();
+        }
+        inst.set(BaseType::Integer, &[vr::<El>("drive_mode")], |_| {
+            Value::Integer(2)
+        })
+        .unwrap();
+    }
+    inst.exit_initialization_mode().unwrap();
+    inst
+}
+
+/// ElectricActuator with every effect on, a +-5 A square wave on
+/// current_reference (its defaults' bench drives +-5 V on voltage).
+fn bench_electric_every_effect(c: &mut Criterion) {
+    let reference = vr::<El>("current_reference");
+    for h in [1e-4, 1e-3] {
+        c.bench_function(
+            &format!("ElectricActuator every effect doStep {} ms", h * 1e3),
+            |b| {
+                let mut inst = electric_instance(true);
+                let mut t = 0.0;
+                b.iter(|| {
+                    let u = square(t, 5.0);
+                    inst.set(BaseType::Real, &[reference], |_| Value::Real(u))
+                        .unwrap();
+                    inst.do_step(t, h).unwrap();
+                    t += h;
+                });
+            },
+        );
+    }
+}
+
 /// The hydraulic equations for ode_solvers, in states scaled by the
 /// absolute tolerances (y = z atol) so that its scalar atol = 1 and rtol
 /// give the same error norm as TOLERANCES.
@@ -478,6 +539,7 @@ impl FmuVisitor for Benches<'_> {
 fn all(c: &mut Criterion) {
     for_each_fmu(&mut Benches(c));
     bench_every_effect(c);
+    bench_electric_every_effect(c);
     bench_integrators(c);
 
     let f = e2_loop();
