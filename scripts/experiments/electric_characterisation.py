@@ -45,6 +45,7 @@ CATALOGUE = {"torque_t1": 15.0, "torque_t2": 40.0, "stiffness_k2": 3.5e4, "stiff
 FRICTION = {"no_load_running_torque": 0.05, "no_load_starting_torque": 0.08, "gear_efficiency": 0.8}
 HELD = {"motor_inertia": 1e9, "load_damping": 300.0}
 CURRENT_MODE = 2
+DUTY_RUN = 3000.0  # s
 
 
 class Fmu:
@@ -133,7 +134,8 @@ def efficiency(fmu):
 def envelope(fmu, i_max):
     """Steady speed against output torque with the current reference beyond the limit (current mode, L = 0)."""
     pts = []
-    for load in np.linspace(0, 1.1 * N * K_I * i_max, 12):
+    # Up to just below the stall torque N K_i I_max: beyond it the load back-drives the motor.
+    for load in np.linspace(0, 0.97 * N * K_I * i_max, 12):
         y = fmu.steady({"drive_mode": CURRENT_MODE, "current_limit": i_max, "load_damping": 0.0},
                        {"current_reference": 10 * i_max, "external_torque": -float(load)}, 3.0, 1e-3,
                        ["torque", "angular_velocity", "current", "applied_voltage"])
@@ -142,10 +144,11 @@ def envelope(fmu, i_max):
 
 
 def duty_cycle(fmu):
-    """A repeated torque profile, 8 A for 2 s then 0 for 3 s, the rotor blocked, copper's temperature coefficient."""
+    """A repeated torque profile, 5 A (50 N.m at the joint) for 2 s then 0 for 3 s, the rotor blocked,
+    copper's temperature coefficient."""
     params = {**HELD, "drive_mode": CURRENT_MODE, "resistance_temperature_coefficient": 3.93e-3}
-    rows = fmu.run(params, lambda t: {"current_reference": 8.0 if (t % 5.0) < 2.0 else 0.0},
-                   1500.0, 0.05, ["winding_temperature", "housing_temperature", "copper_loss"], every=20)
+    rows = fmu.run(params, lambda t: {"current_reference": 5.0 if (t % 5.0) < 2.0 else 0.0},
+                   DUTY_RUN, 0.1, ["winding_temperature", "housing_temperature", "copper_loss"], every=10)
     return rows
 
 
@@ -228,7 +231,7 @@ def main(dist: str, out_dir: str):
     ax.axhline(t_max - 273.15, color="r", ls="--", lw=0.8, label="max_winding_temperature")
     if math.isfinite(t_cross):
         ax.axvline(t_cross / 60, color="r", lw=0.6)
-    ax.set(xlabel="time [min]", ylabel="temperature [degC]", title="Duty cycle: 8 A 2 s on, 3 s off")
+    ax.set(xlabel="time [min]", ylabel="temperature [degC]", title="Duty cycle: 5 A 2 s on, 3 s off")
     ax.legend(fontsize=7)
     ax = axes[1, 1]
     ax.plot(cl[:, 0] * 1e3, cl[:, 1], "b-", label="FMU: current")
@@ -259,7 +262,7 @@ def main(dist: str, out_dir: str):
           f"(V_max - R I_max) / (K_w N); largest current {env[:, 2].max():.3f} A (limit {i_max:g} A), "
           f"largest voltage {np.abs(env[:, 3]).max():.3f} V")
     print(f"electric characterisation: duty cycle reaches max_winding_temperature (155 degC) after "
-          + (f"{t_cross:.0f} s" if math.isfinite(t_cross) else "more than the 1500 s run"))
+          + (f"{t_cross:.0f} s" if math.isfinite(t_cross) else f"more than the {DUTY_RUN:.0f} s run"))
     print(f"electric characterisation: current-loop time constant {tau * 1e6:.2f} us (1/(2 pi f_c) = "
           f"{1e6 / (2 * math.pi * f_c):.2f} us)")
     for name in ("paper", "realistic"):

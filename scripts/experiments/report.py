@@ -371,6 +371,29 @@ Stiffness over the stroke: pure oil and 1 % entrained air, at the default start 
 </section>"""
 
 
+def electric_characterisation_html(report: Path) -> str:
+    """ElectricActuator's drive characterisation (scripts/experiments/electric_characterisation.py), if it ran."""
+    fig = "electric_characterisation.png"
+    if not (report / fig).exists():
+        return ""
+    crit = report / "criteria.txt"
+    lines = [l for l in (crit.read_text() if crit.exists() else "").splitlines()
+             if l.startswith("electric characterisation:")]
+    return f"""
+<section id="electric-characterisation">
+<h2>ElectricActuator for drive engineers: catalogue and datasheet curves <span class="small">(co-simulated)</span></h2>
+<p>Each curve co-simulates <code>dist/ElectricActuator.fmu</code> with fmpy (docs/model-reference.md, ElectricActuator:
+drive effects): torque against torsion under a slow torque cycle with the motor held, beside the catalogue's three-region
+line; gear efficiency against output torque at three voltages; the torque-speed envelope under the 48 V and 20 A limits;
+the winding temperature under a repeated duty cycle; the current-loop step; and E3 with and without load motion
+compensation on the paper's drive and on a realistic one (friction, hysteresis, mesh loss, inductance, current limit).</p>
+<figure><a href="{fig}"><img src="{fig}" alt="ElectricActuator characterisation"></a>
+<figcaption>ElectricActuator characterisation (<code>{fig}</code>)</figcaption></figure>
+<p><b>Data</b></p><ul class="data"><li><a href="electric_characterisation.csv">electric_characterisation.csv</a></li></ul>
+<pre class="crit">{html.escape(chr(10).join(lines))}</pre>
+</section>"""
+
+
 def hydraulic_system_html(report: Path) -> str:
     s = HYDRAULIC_SYSTEM
     if not (report / s["figure"]).exists():
@@ -428,6 +451,7 @@ when one says so. Notes (<q>E7 note</q>) compare with the paper's text beyond th
 {''.join(section(e, report, criteria) for e in EXPERIMENTS)}
 {design_study_html(report)}
 {characterisation_html(report)}
+{electric_characterisation_html(report)}
 {hydraulic_system_html(report)}
 {extra_html}
 {IMG_CHECK}

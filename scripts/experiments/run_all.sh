@@ -17,6 +17,8 @@ run() { PYTHONUNBUFFERED=1 "$py" "$@" | tee -a "$crit"; }
 run scripts/experiments/e1_stiffness.py dist/HydraulicActuator.fmu "$out"
 # Not an experiment of the papers: HydraulicActuator's datasheet curves (a few seconds).
 run scripts/experiments/hydraulic_characterisation.py dist/HydraulicActuator.fmu "$out"
+# Nor is ElectricActuator's drive characterisation (catalogue, datasheet and amplifier curves; E3 on a realistic drive).
+run scripts/experiments/electric_characterisation.py dist "$out"
 # Nor is the hydraulic system kit: cylinder on a load mass, loops on a power unit (a few seconds).
 run scripts/experiments/hydraulic_system.py target/release/actuator-fmus dist "$out"
 run scripts/experiments/sea_figures.py target/release/actuator-fmus "$out"

@@ -465,7 +465,7 @@ impl FmuModel for ElectricActuator {
             let r = self.resistance();
             rosenbrock::integrate(
                 |x| p.loaded_derivatives(e, &du, t_ext, r, x),
-                |x| p.loaded_stiff_diagonal(e, &du, r, x),
+                |x| p.loaded_stiff_diagonal(e, r, x),
                 |x| {
                     let mut d = electric::drive_part(x);
                     e.project(p, &mut d);

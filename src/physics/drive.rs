@@ -148,16 +148,11 @@ impl Thermal {
             -(1.0 / r1 + 1.0 / r2) / c_h,
         );
         let b = nalgebra::Matrix2::new(1.0 / c_w, 0.0, 0.0, 1.0 / (r2 * c_h));
-        // Only the parameters that shape A and B key the cache.
-        let key = Thermal {
-            ambient_temperature: 0.0,
-            max_winding_temperature: 0.0,
-            ..*self
-        };
-        ThermalMap::new::<4>(key, h, &a, &b)
+        ThermalMap::new::<4>(self.map_key(), h, &a, &b)
     }
 
-    /// The key [`Self::step_map`] caches its map under.
+    /// The key [`Self::step_map`] caches its map under: only the
+    /// parameters that shape A and B.
     pub fn map_key(&self) -> Thermal {
         Thermal {
             ambient_temperature: 0.0,
@@ -520,7 +515,6 @@ impl Effects {
         } else {
             0.0
         };
-        let _ = u;
         [0.0, -damping / p.motor_inertia, d_i, 0.0, d_t_d].map(|d: f64| d.min(0.0))
     }
 

@@ -140,14 +140,8 @@ impl Parameters {
 
     /// The stiff diagonal of [`Self::loaded_derivatives`] (the load's
     /// damping B_l / J_l is not stiff).
-    pub fn loaded_stiff_diagonal(
-        &self,
-        e: &Effects,
-        u: &drive::Inputs,
-        r: f64,
-        x: &LoadedState,
-    ) -> LoadedState {
-        let [a, b, c, d, f] = e.stiff_diagonal(self, u, r, &drive_part(x), x[LOAD_VELOCITY]);
+    pub fn loaded_stiff_diagonal(&self, e: &Effects, r: f64, x: &LoadedState) -> LoadedState {
+        let [a, b, c, d, f] = e.stiff_diagonal(self, r, &drive_part(x), x[LOAD_VELOCITY]);
         [a, b, c, d, f, 0.0, 0.0]
     }
 }
