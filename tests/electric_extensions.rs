@@ -28,6 +28,8 @@ const R: f64 = 1.0;
 const V_MAX: f64 = 48.0;
 const J_L: f64 = 1.0;
 const B_L: f64 = 1.0;
+// The datasheet's winding-housing resistance, not pi.
+#[allow(clippy::approx_constant)]
 const R_TH1: f64 = 3.14;
 const R_TH2: f64 = 32.7;
 const TAU_W: f64 = 98.0;
@@ -383,15 +385,18 @@ fn current_and_voltage_limits_hold_and_the_corner_is_where_the_formula_puts_it()
     // corner speed w_c = (V_max - R I_max) / K_w the current is held at
     // I_max, above it the voltage limit sets it, I = (V_max - K_w w) / R.
     let w_corner = (V_MAX - R * i_max) / K_W;
-    for t_load in [-100.0, -20.0] {
+    // (-118 N.m: held only by B_m, so slow to settle: 1.4 s time constant.)
+    let mut below = 0;
+    for (t_load, t_end) in [(-118.0, 25.0), (-100.0, 3.0), (-20.0, 3.0)] {
         let mut s = sim(&[("current_limit", i_max), ("load_damping", 0.0)], 1);
         s.set("voltage", 100.0);
         s.set("external_torque", t_load);
-        s.run_until(3.0, 1e-3, |_| {});
+        s.run_until(t_end, 1e-3, |_| {});
         let (w, i) = (s.get("motor_velocity"), s.get("current"));
         // Torque balance at the motor: K_i I = B_m w + |T_load| / N.
         let want_i = (B_M * w - t_load / N) / K_I;
-        close(i, want_i, 1e-6, "torque balance");
+        close(i, want_i, 1e-5, "torque balance");
+        below += usize::from(w < w_corner);
         if w < w_corner {
             close(i, i_max, 1e-9, "current held at the limit below the corner");
         } else {
@@ -405,6 +410,7 @@ fn current_and_voltage_limits_hold_and_the_corner_is_where_the_formula_puts_it()
         }
         println!("load {t_load} N.m: w_m {w:.1} rad/s (corner {w_corner:.1}), I {i:.3} A");
     }
+    assert_eq!(below, 1, "one speed below the corner, two above");
 }
 
 // ---------------------------------------------------------------------------

@@ -192,6 +192,8 @@ static VARIABLES: LazyLock<Vec<Variable<E>>> = LazyLock::new(|| {
 
 /// The parameters of the effects beyond seed 000, each off by default
 /// (value references 120 and up).
+// 3.14 K/W is the datasheet's winding-housing resistance, not pi.
+#[allow(clippy::approx_constant)]
 fn effect_parameters() -> Vec<Variable<E>> {
     vec![
         real_var!(E, "winding_inductance", 120, HENRY, e.winding_inductance)

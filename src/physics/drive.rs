@@ -117,6 +117,8 @@ pub struct Thermal {
 }
 
 impl Default for Thermal {
+    // 3.14 K/W is the datasheet's winding-housing resistance, not pi.
+    #[allow(clippy::approx_constant)]
     fn default() -> Self {
         Thermal {
             thermal_resistance_winding_housing: 3.14,
@@ -473,14 +475,7 @@ impl Effects {
     /// The stiff diagonal entries of the drive's Jacobian (each only where
     /// negative): d(w_m')/dw_m (friction, mesh loss, back-emf with L = 0),
     /// d(I')/dI, d(T_d')/dT_d.
-    pub fn stiff_diagonal(
-        &self,
-        p: &Parameters,
-        u: &Inputs,
-        r: f64,
-        x: &DriveState,
-        w_l: f64,
-    ) -> DriveState {
+    pub fn stiff_diagonal(&self, p: &Parameters, r: f64, x: &DriveState, w_l: f64) -> DriveState {
         let [phi, w_m, _, _, t_d] = *x;
         let n = p.gear_ratio;
         let k1 = p.transmission_stiffness;
