@@ -371,9 +371,12 @@ Stiffness over the stroke: pure oil and 1 % entrained air, at the default start 
 </section>"""
 
 
+ELECTRIC_CHARACTERISATION_FIGURE = "electric_characterisation.png"
+
+
 def electric_characterisation_html(report: Path) -> str:
     """ElectricActuator's drive characterisation (scripts/experiments/electric_characterisation.py), if it ran."""
-    fig = "electric_characterisation.png"
+    fig = ELECTRIC_CHARACTERISATION_FIGURE
     if not (report / fig).exists():
         return ""
     crit = report / "criteria.txt"
@@ -429,7 +432,8 @@ def main(report_dir: str = "report") -> Path:
         f'<td><span class="badge {verdict(criteria.get(e["id"], []))}">{verdict(criteria.get(e["id"], []))}</span></td></tr>'
         for e in EXPERIMENTS)
     referenced = ({png for e in EXPERIMENTS for png, _ in e["figures"]} | {DESIGN_STUDY["figure"]}
-                  | {CHARACTERISATION["figure"]} | {HYDRAULIC_SYSTEM["figure"]})
+                  | {CHARACTERISATION["figure"]} | {HYDRAULIC_SYSTEM["figure"]}
+                  | {ELECTRIC_CHARACTERISATION_FIGURE})
     extra = sorted(p.name for p in report.glob("*.png") if p.name not in referenced)
     extra_html = "" if not extra else "<h2>Other figures</h2>" + "".join(
         f'<figure><img src="{p}" alt="{p}"><figcaption>{p}</figcaption></figure>' for p in extra)
