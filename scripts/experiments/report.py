@@ -202,6 +202,21 @@ SECTIONS = [
         "prefix": "characterisation:",
     },
     {
+        # ElectricActuator's catalogue and datasheet curves (scripts/experiments/electric_characterisation.py).
+        "id": "electric-characterisation",
+        "title": "ElectricActuator for drive engineers: catalogue and datasheet curves",
+        "how": "co-simulated",
+        "intro": (
+            '<p>Each curve co-simulates <code>dist/ElectricActuator.fmu</code> with fmpy (docs/model-reference.md, ElectricActuator:\n'
+            "drive effects): torque against torsion under a slow torque cycle with the motor held, beside the catalogue's three-region\n"
+            'line; gear efficiency against output torque at three voltages; the torque-speed envelope under the 48 V and 20 A limits;\n'
+            'the winding temperature under a repeated duty cycle; the current-loop step; and E3 with and without load motion\n'
+            'compensation on the paper\'s drive and on a realistic one (friction, hysteresis, mesh loss, inductance, current limit).</p>'),
+        "figures": [("electric_characterisation.png", "ElectricActuator characterisation")],
+        "data": ["electric_characterisation.csv"],
+        "prefix": "electric characterisation:",
+    },
+    {
         # The hydraulic system kit (scripts/experiments/hydraulic_system.py).
         "id": "hydraulic-system",
         "title": "A hydraulic system kit: rod port, load mass, power unit",
