@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicForceController" guid="{060bf652-4b40-5399-aa62-e177da5e7a5d}" description="Force PID with load motion compensation for a valve-controlled cylinder, auto-tuned (seed 000, H(10))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicForceController" guid="{a7509409-21e0-5954-bccf-fa6c83e136a5}" description="Force PID with load motion compensation for a valve-controlled cylinder, auto-tuned (seed 000, H(10))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicForceController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -56,6 +56,7 @@
       <BaseUnit s="-1" rad="1"/>
       <DisplayUnit name="deg/s" factor="57.29577951308232"/>
       <DisplayUnit name="rpm" factor="9.549296585513721"/>
+      <DisplayUnit name="Hz" factor="0.15915494309189535"/>
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
@@ -177,8 +178,8 @@
     <ScalarVariable name="nominal_pressure_drop" valueReference="109" description="Pressure drop per metering edge at which nominal_flow is rated" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="3500000" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="valve_natural_frequency" valueReference="110" description="Spool natural frequency w_v (seed 000: 1600 rad/s)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="AngularVelocity" unit="rad/s" start="1600" min="2.2250738585072014e-308"/>
+    <ScalarVariable name="valve_natural_frequency" valueReference="110" description="Spool natural frequency w_v, where the spool lags the command by 90 deg (seed 000: 1600 rad/s = 254.6 Hz)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="AngularVelocity" unit="rad/s" displayUnit="Hz" start="1600" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="valve_damping" valueReference="111" description="Spool damping ratio D_v (seed 000: 0.5)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Dimensionless" unit="1" start="0.5" min="2.2250738585072014e-308"/>

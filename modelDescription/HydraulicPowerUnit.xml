@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicPowerUnit" guid="{ebc89d13-fade-59e8-b43e-437d8a44b4ad}" description="Hydraulic power unit: constant-flow pump, relief valve, gas accumulator and supply line" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicPowerUnit" guid="{af075192-3a87-52f5-b7be-ecc88432c12b}" description="Hydraulic power unit: constant-flow pump, relief valve, gas accumulator and supply line" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicPowerUnit" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -67,7 +67,7 @@
     <ScalarVariable name="supply_flow" valueReference="0" description="Flow Q_demand drawn from the supply line (HydraulicActuator.supply_flow)" causality="input" variability="continuous">
       <Real declaredType="VolumeFlowRate" unit="m3/s" displayUnit="l/min" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="supply_pressure" valueReference="10" description="Supply pressure p_s, gauge (to HydraulicActuator.supply_pressure); not below -1 bar" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="supply_pressure" valueReference="10" description="Supply pressure p_s, gauge (to HydraulicActuator.supply_pressure); held at -1 bar while a cavity is open" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Pressure" unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
     <ScalarVariable name="relief_flow" valueReference="11" description="Flow through the relief valve to tank, Q_r = K_r max(0, p_s - p_r)" causality="output" variability="continuous" initial="calculated">
@@ -81,6 +81,9 @@
     </ScalarVariable>
     <ScalarVariable name="stored_energy" valueReference="14" description="Energy stored from 0 gauge: V_line p_s^2/(2 beta) in the line's oil plus (P_s V_gas - P_0 V_0)/(n - 1) - p_atm V_oil in the gas" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="cavity_volume" valueReference="15" description="Cavity in the supply line at the -1 bar floor: demand beyond the pump's delivery met from the void, V_cav' = Q_demand + Q_r - Q_pump, refilled before the pressure rises" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Volume" unit="m3" displayUnit="cm3"/>
     </ScalarVariable>
     <ScalarVariable name="pump_flow" valueReference="100" description="Pump delivery Q_pump (constant speed, fixed displacement)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="VolumeFlowRate" unit="m3/s" displayUnit="l/min" start="1.6667e-4" min="0"/>
@@ -117,14 +120,16 @@
       <Unknown index="4" dependencies=""/>
       <Unknown index="5" dependencies=""/>
       <Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="2" dependencies="7 8 9"/>
-      <Unknown index="3" dependencies="7 9"/>
-      <Unknown index="4" dependencies="7 8 9 11 12 13"/>
-      <Unknown index="5" dependencies="7 8 9"/>
-      <Unknown index="6" dependencies="7 8 9 10 11 12 13 14"/>
-      <Unknown index="15" dependencies="7 8 9"/>
+      <Unknown index="2" dependencies="8 9 10"/>
+      <Unknown index="3" dependencies="8 10"/>
+      <Unknown index="4" dependencies="8 9 10 12 13 14"/>
+      <Unknown index="5" dependencies="8 9 10"/>
+      <Unknown index="6" dependencies="8 9 10 11 12 13 14 15"/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="16" dependencies="8 9 10"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -27,6 +27,8 @@ pub const ONE: Unit = unit(
 );
 pub const SECOND: Unit = unit("s", "Time", [0, 0, 1, 0, 0, 0, 0, 0], &[du("ms", 1e3)]);
 pub const HERTZ: Unit = unit("Hz", "Frequency", [0, 0, -1, 0, 0, 0, 0, 0], &[]);
+/// A rate of a normalised quantity (a spool's travels per second).
+pub const PER_SECOND: Unit = unit("1/s", "Rate", [0, 0, -1, 0, 0, 0, 0, 0], &[]);
 pub const METRE: Unit = unit("m", "Position", [0, 1, 0, 0, 0, 0, 0, 0], &[du("mm", 1e3)]);
 pub const METRE_PER_SECOND: Unit = unit(
     "m/s",
@@ -92,6 +94,8 @@ pub const RADIAN_PER_SECOND: Unit = unit(
     &[
         du("deg/s", DEG),
         du("rpm", 60.0 / (2.0 * std::f64::consts::PI)),
+        // A frequency given as an angular rate (a valve's natural frequency).
+        du("Hz", 1.0 / (2.0 * std::f64::consts::PI)),
     ],
 );
 pub const RADIAN: Unit = unit("rad", "Angle", [0, 0, 0, 0, 0, 0, 0, 1], &[du("deg", DEG)]);

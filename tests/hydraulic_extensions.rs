@@ -126,6 +126,8 @@ struct Sample {
     tank_flow: f64,
     power: f64,
     friction: f64,
+    cav_a: f64,
+    cav_b: f64,
 }
 
 fn sample(s: &mut Hyd) -> Sample {
@@ -140,6 +142,8 @@ fn sample(s: &mut Hyd) -> Sample {
         tank_flow: s.get("tank_flow"),
         power: s.get("hydraulic_power"),
         friction: s.get("friction_force"),
+        cav_a: s.get("cavity_volume_a"),
+        cav_b: s.get("cavity_volume_b"),
     }
 }
 
@@ -216,6 +220,7 @@ fn defaults_reproduce_the_trajectories_recorded_before_the_effects_existed() {
     ];
     let rows = recorded();
     let mut worst = 0.0f64;
+    let mut total = 0;
     for scenario in ["acc_1e-4", "acc_1e-3", "f3k", "params"] {
         let want: Vec<_> = rows.iter().filter(|r| r.0 == scenario).collect();
         assert!(!want.is_empty(), "{scenario}");
@@ -235,6 +240,21 @@ fn defaults_reproduce_the_trajectories_recorded_before_the_effects_existed() {
                 3000,
             ),
         };
+        // Where a chamber reached the -1 bar floor the recording clamped the
+        // pressure (creating oil); the cavity replaces that, so compare
+        // up to the first sample at the floor.
+        let floor = want
+            .iter()
+            .filter(|r| r.2[3].min(r.2[4]) <= -1e5 * (1.0 - 1e-9))
+            .map(|r| r.1)
+            .min()
+            .unwrap_or(usize::MAX);
+        let compared = want.iter().filter(|r| r.1 < floor).count();
+        println!(
+            "{scenario}: {compared} of {} recorded rows before any chamber reaches the floor",
+            want.len()
+        );
+        total += compared;
         let mut s = sim(params);
         let mut got = Vec::new();
         for i in 0..steps {
@@ -259,7 +279,7 @@ fn defaults_reproduce_the_trajectories_recorded_before_the_effects_existed() {
             s.inst.do_step(t, h).unwrap();
             got.push(OUT.map(|o| s.get(o)));
         }
-        for (_, step, y) in want {
+        for (_, step, y) in want.iter().filter(|r| r.1 < floor) {
             let g = got[step - 1];
             for k in 0..7 {
                 let range = rows
@@ -273,6 +293,9 @@ fn defaults_reproduce_the_trajectories_recorded_before_the_effects_existed() {
         }
     }
     println!("largest difference from the recorded trajectories: {worst:e} of each signal's range");
+    // acc_*: 25 rows each before the valve reversal draws A to the floor at
+    // 52 ms; params: all 100; f3k: none (3 kN draws A there within 3 ms).
+    assert!(total >= 150, "only {total} rows compared");
     assert!(worst <= 1e-12, "defaults changed: {worst:e} of range");
 }
 
@@ -525,12 +548,13 @@ fn relief_valves_keep_the_3_kn_case_under_the_cracking_pressure_plus_the_flow_ma
 // ---------------------------------------------------------------------------
 // Entrained air: the oil balance is exact.
 
-/// Oil in each chamber (m3 at p_atm) from the equation of state.
+/// Oil in each chamber (m3 at p_atm) from the equation of state; pure oil
+/// fills the chamber less its cavity.
 fn contents(o: &Sample, eps: f64) -> (f64, f64) {
     let (va, vb) = volumes(o.x);
     (
-        va / specific_volume(o.p_a, eps),
-        vb / specific_volume(o.p_b, eps),
+        (va - o.cav_a) / specific_volume(o.p_a, eps),
+        (vb - o.cav_b) / specific_volume(o.p_b, eps),
     )
 }
 
@@ -585,12 +609,12 @@ fn entrained_air_conserves_oil_in_the_valve_reversal_and_the_3_kn_release() {
             created_b / b0,
             (lowest + P_ATM) / 1e5
         );
+        // Pure oil holds -1 bar and opens a cavity instead of creating oil.
+        assert!(created_a.abs() < 1e-6 * a0 && created_b.abs() < 1e-6 * b0);
         if eps > 0.0 {
-            assert!(created_a.abs() < 1e-6 * a0 && created_b.abs() < 1e-6 * b0);
             assert!(lowest + P_ATM > 0.0);
         } else {
-            // The pure-oil floor creates oil (the effect the air removes).
-            assert!(created_a + created_b > 1e-8, "{created_a} {created_b}");
+            assert!(lowest >= -1e5 && out.iter().any(|o| o.cav_a > 0.0 || o.cav_b > 0.0));
         }
     }
     // 3 kN applied for 0.1 s on a closed valve, then released: no flow at
@@ -618,12 +642,10 @@ fn entrained_air_conserves_oil_in_the_valve_reversal_and_the_3_kn_release() {
             end.x - X0,
             (lowest + P_ATM) / 1e5
         );
+        assert!(drift < 1e-6, "{drift}");
+        assert!((end.x - X0).abs() < 1e-6, "{}", end.x - X0);
         if eps > 0.0 {
-            assert!(drift < 1e-6, "{drift}");
-            assert!((end.x - X0).abs() < 1e-6, "{}", end.x - X0);
             assert!(lowest + P_ATM > 0.0);
-        } else {
-            assert!((end.x - X0).abs() > 1e-4);
         }
     }
 }
@@ -784,7 +806,8 @@ fn integrated_hydraulic_power_is_the_work_the_losses_and_the_stored_energy() {
         ]
     });
     let law = stribeck(f_c, f_brk, v_brk, f_p);
-    let relief = |p: f64| k_r * (p - p_cr).max(0.0);
+    // Relief valves crack at p_cr above the tank pressure.
+    let relief = |p: f64| k_r * (p - p_t - p_cr).max(0.0);
     // Powers at a sample, from the documented equations.
     let powers = |o: &Sample| {
         let q = edges(o.x_s, x_u, P_S, p_t, o.p_a, o.p_b);
@@ -843,7 +866,7 @@ fn integrated_hydraulic_power_is_the_work_the_losses_and_the_stored_energy() {
         "stays off the stops"
     );
     assert!(
-        out.iter().any(|o| o.p_a > p_cr || o.p_b > p_cr),
+        out.iter().any(|o| o.p_a > p_t + p_cr || o.p_b > p_t + p_cr),
         "relief opens"
     );
     assert!((from_output - input).abs() < 1e-6 * input.abs());
@@ -1340,7 +1363,7 @@ fn errors(
             &tol,
         )
         .unwrap();
-        let want = [p.force(&r.s), r.s[4], r.s[2]];
+        let want = [p.force(&e, &r.s), r.s[4], r.s[2]];
         let got = [fmu.get("force"), fmu.get("position"), fmu.get("pressure_a")];
         for k in 0..3 {
             worst[k] = worst[k].max((got[k] - want[k]).abs());

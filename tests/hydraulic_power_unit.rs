@@ -417,3 +417,64 @@ fn f_stored_energy_and_oil_volume_match_the_gas_law() {
         assert!(worst < 1e-9);
     }
 }
+
+#[test]
+fn g_at_the_floor_a_cavity_meets_the_demand_and_is_refilled_before_the_pressure_rises() {
+    // 40 l/min for 0.4 s against a 10 l/min pump empties the accumulator
+    // and draws the line to -1 bar; the demand is then met from a cavity
+    // V_cav' = Q_d + Q_r - Q_pump. Stored oil less the cavity changes by
+    // the integrated net flow, and once the demand stops the pressure
+    // rises again only after V_cav / Q_pump.
+    let unit = DEFAULTS;
+    let (q_d, t_off, h): (f64, f64, f64) = (40.0 * LPM, 0.4, 1e-5);
+    let mut sim = Hpu::new(&unit.parameters());
+    let held = |sim: &mut Hpu| {
+        (
+            sim.get("supply_pressure"),
+            sim.get("cavity_volume"),
+            sim.get("relief_flow"),
+        )
+    };
+    // The balance starts once the relief valve has closed (its kink inside
+    // a step is a quadrature error of the test, not of the model).
+    let mut start: Option<(f64, f64)> = None;
+    let mut net = 0.0;
+    let (mut cavity_peak, mut t_rise, mut worst) = (0.0f64, f64::NAN, 0.0f64);
+    let n = (1.0 / h).round() as usize;
+    for k in 0..n {
+        let t = k as f64 * h;
+        let demand = if t < t_off - 1e-9 { q_d } else { 0.0 };
+        sim.set("supply_flow", demand);
+        sim.step(h);
+        let (p, cavity, relief) = held(&mut sim);
+        match start {
+            None if relief == 0.0 => start = Some((p, cavity)),
+            None => continue,
+            Some((p0, c0)) => {
+                assert_eq!(relief, 0.0);
+                net += h * (unit.q_pump - demand);
+                let stored = unit.v_stored(p) - cavity - (unit.v_stored(p0) - c0);
+                // Down through the precharge, the floor and back up to it
+                // (the upward crossing of the precharge is d's subject).
+                if t < t_off || p < unit.p_pre {
+                    worst = worst.max((stored - net).abs());
+                }
+            }
+        }
+        cavity_peak = cavity_peak.max(cavity);
+        if t >= t_off && t_rise.is_nan() && p > -1e5 {
+            t_rise = t + h - t_off;
+        }
+    }
+    let refill = cavity_peak / unit.q_pump;
+    println!(
+        "40 l/min for {t_off} s: cavity {:.3} cm3; stored oil less cavity against the net flow: \
+         {worst:.2e} m3 ({:.1e} of the line); pressure rises {t_rise:.5} s after the demand stops, \
+         V_cav / Q_pump = {refill:.5} s",
+        cavity_peak * 1e6,
+        worst / unit.v_line
+    );
+    assert!(cavity_peak > 1e-5, "the line cavitates");
+    assert!(worst < 1e-6 * unit.v_line, "{worst}");
+    assert!((t_rise - refill).abs() <= 2.0 * h, "{t_rise} vs {refill}");
+}

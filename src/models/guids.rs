@@ -2,13 +2,13 @@
 //! `actuator-fmus model-description` from the declarations; do not edit
 //! (`actuator-fmus model-description --check` fails when it is stale).
 
-pub const ELECTRIC_ACTUATOR: &str = "{066be560-de5d-5ca0-9741-91597decd5e3}";
-pub const ELECTRIC_TORQUE_CONTROLLER: &str = "{16560c80-7eaf-566a-beff-351961ccff73}";
-pub const HYDRAULIC_ACTUATOR: &str = "{26c8d16f-7053-5e68-b73d-ad122fb5d827}";
-pub const HYDRAULIC_CYLINDER: &str = "{abfb47ba-0204-5185-9068-1795e3d4c542}";
-pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{060bf652-4b40-5399-aa62-e177da5e7a5d}";
-pub const HYDRAULIC_POWER_UNIT: &str = "{ebc89d13-fade-59e8-b43e-437d8a44b4ad}";
+pub const ELECTRIC_ACTUATOR: &str = "{c8a89030-362a-5a0a-b862-43f7e031f0a2}";
+pub const ELECTRIC_TORQUE_CONTROLLER: &str = "{54634cbf-3970-57e3-b4e9-6fc7c4d3e5fc}";
+pub const HYDRAULIC_ACTUATOR: &str = "{a3ceacbf-c774-5685-8417-626dcc0a7f9e}";
+pub const HYDRAULIC_CYLINDER: &str = "{dbd3b75e-f904-5bc6-91b6-6c8eec74f1ef}";
+pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{a7509409-21e0-5954-bccf-fa6c83e136a5}";
+pub const HYDRAULIC_POWER_UNIT: &str = "{af075192-3a87-52f5-b7be-ecc88432c12b}";
 pub const LOAD_MASS: &str = "{36d643bc-3cc8-58e7-97d3-842f2d3941e9}";
 pub const REFERENCE_SIGNAL: &str = "{edf25aa4-1440-589a-a25e-1fde335da4c2}";
 pub const SEA_IMPEDANCE_CONTROLLER: &str = "{f2e38a69-b26f-5f42-a9d2-cae0fbe79dab}";
-pub const SEA_PLANT: &str = "{69f3d05c-4f00-5d36-933a-b800e303f8a5}";
+pub const SEA_PLANT: &str = "{c4d03a49-d6c8-56c1-a622-2723b5cb7a53}";

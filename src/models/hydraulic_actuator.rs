@@ -19,6 +19,8 @@ pub struct HydraulicActuator {
     pub e: Effects,
     pub u: Inputs,
     pub s: State,
+    /// LuGre bristle deflection z [m] (0 with the smooth friction curve).
+    pub bristle: f64,
     /// p_a(0), fixed at initialisation (the calculated parameter pressure_a_start).
     pub pressure_a_start: f64,
     pub solver: StepControl,
@@ -37,6 +39,18 @@ pub const TOLERANCES: Tolerances<6> = Tolerances {
     max_step: 1e-3,
     max_steps: 2_000_000,
 };
+
+/// TOLERANCES with the LuGre bristle state: absolute 1e-11 m of z (1e-4 N
+/// of bristle force at the default sigma_0), scaled as `tol` is.
+pub fn lugre_tolerances(tol: &Tolerances<6>) -> Tolerances<7> {
+    let scale = tol.rtol / TOLERANCES.rtol;
+    Tolerances {
+        rtol: tol.rtol,
+        atol: std::array::from_fn(|i| if i < 6 { tol.atol[i] } else { 1e-11 * scale }),
+        max_step: tol.max_step,
+        max_steps: tol.max_steps,
+    }
+}
 
 type H = HydraulicActuator;
 
@@ -70,7 +84,7 @@ static VARIABLES: LazyLock<Vec<Variable<H>>> = LazyLock::new(|| {
             .input(0.0)
             .describe("External force on the load, positive in the extending direction"),
         // Outputs
-        real_out!(H, "force", 10, NEWTON, |m: &H| m.p.force(&m.s))
+        real_out!(H, "force", 10, NEWTON, |m: &H| m.p.force(&m.e, &m.s))
             .output()
             .describe("Load-cell force F = A_a p_a - A_b p_b"),
         real_out!(H, "position", 11, METRE, |m: &H| m.s[hydraulic::POSITION])
@@ -172,6 +186,7 @@ impl FmuModel for HydraulicActuator {
             .initial_state(&self.e, &self.u)
             .map_err(|(name, value, why)| ModelError::parameter(name, value, why))?;
         self.pressure_a_start = self.s[hydraulic::PRESSURE_A];
+        self.bristle = 0.0;
         self.solver = StepControl::default();
         Ok(())
     }
@@ -187,7 +202,25 @@ impl FmuModel for HydraulicActuator {
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
         let tol = self.tolerances();
         let (p, e, u) = (&self.p, &self.e, &self.u);
-        let result = if e.has_friction() {
+        let result = if e.lugre() {
+            let mut s = hydraulic::join(&self.s, self.bristle);
+            let r = rosenbrock::integrate(
+                |s| p.lugre_derivatives(e, u, s),
+                |s| p.lugre_stiff_diagonal(e, s),
+                |s| {
+                    let (mut body, z) = hydraulic::split(s);
+                    p.project(e, &mut body);
+                    *s = hydraulic::join(&body, z);
+                },
+                time,
+                time + step,
+                &mut s,
+                &mut self.solver,
+                &lugre_tolerances(&tol),
+            );
+            (self.s, self.bristle) = hydraulic::split(&s);
+            r
+        } else if e.has_friction() {
             rosenbrock::integrate(
                 |s| p.derivatives(e, u, s),
                 |s| p.stiff_diagonal(e, s),

@@ -12,7 +12,7 @@ use super::hydraulic_actuator::{
 };
 use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Provenance, Variable};
 use crate::physics::hydraulic::{self, Effects, Parameters, State};
-use crate::solver::{self, StepControl, Tolerances};
+use crate::solver::{self, rosenbrock, StepControl, Tolerances};
 use crate::units::*;
 use crate::{real_out, real_var};
 
@@ -35,6 +35,8 @@ pub struct HydraulicCylinder {
     pub u: RodPortInputs,
     /// Spool, spool velocity, p_a, p_b, and the rod's x and v over the step.
     pub s: State,
+    /// LuGre bristle deflection z [m] (0 with the smooth friction curve).
+    pub bristle: f64,
     pub pressure_a_start: f64,
     pub solver: StepControl,
     pub rtol: f64,
@@ -69,14 +71,15 @@ static VARIABLES: LazyLock<Vec<Variable<C>>> = LazyLock::new(|| {
         real_out!(C, "force", 10, NEWTON, |m: &C| m.p.rod_force(
             &m.e,
             m.end_stop_damping,
-            &m.state()
+            &m.state(),
+            m.bristle
         ))
         .output()
         .feedthrough(&["rod_position", "rod_velocity"])
         .describe(
             "Force of the cylinder on its rod, A_a p_a - A_b p_b - F_fr + F_stop; positive extends",
         ),
-        real_out!(C, "piston_force", 21, NEWTON, |m: &C| m.p.force(&m.s))
+        real_out!(C, "piston_force", 21, NEWTON, |m: &C| m.p.force(&m.e, &m.s))
             .output()
             .describe(
                 "Force of the oil on the piston, F = A_a p_a - A_b p_b \
@@ -159,6 +162,7 @@ impl FmuModel for HydraulicCylinder {
             x,
             v,
         ];
+        self.bristle = 0.0;
         self.solver = StepControl::default();
         Ok(())
     }
@@ -175,6 +179,38 @@ impl FmuModel for HydraulicCylinder {
         let tol = self.tolerances();
         self.s = self.state();
         let (p, e, command) = (&self.p, &self.e, self.u.valve_command);
+        if e.lugre() {
+            // The bristles ride along as a 7th state; d(z')/dz = -sigma_0
+            // |v|/g is stiff at speed, so the Rosenbrock-W method.
+            let mut s = hydraulic::join(&self.s, self.bristle);
+            rosenbrock::integrate(
+                |s| p.lugre_rod_port_derivatives(e, command, s),
+                |s| {
+                    let (body, z) = hydraulic::split(s);
+                    let law = e.lugre_at(
+                        body[hydraulic::PRESSURE_A].max(-1e5),
+                        body[hydraulic::PRESSURE_B].max(-1e5),
+                    );
+                    let mut j = [0.0; 7];
+                    j[hydraulic::BRISTLE] = law.bristle_decay(body[hydraulic::VELOCITY]).min(0.0);
+                    let _ = z;
+                    j
+                },
+                |s| {
+                    let (mut body, z) = hydraulic::split(s);
+                    p.project(e, &mut body);
+                    *s = hydraulic::join(&body, z);
+                },
+                time,
+                time + step,
+                &mut s,
+                &mut self.solver,
+                &super::hydraulic_actuator::lugre_tolerances(&tol),
+            )
+            .map_err(|e| ModelError::new(e.to_string()))?;
+            (self.s, self.bristle) = hydraulic::split(&s);
+            return Ok(());
+        }
         solver::integrate(
             |_, s| p.rod_port_derivatives(e, command, s),
             |s| p.project(e, s),

@@ -19,7 +19,7 @@ use std::sync::LazyLock;
 use serde::{Deserialize, Serialize};
 
 use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Provenance, Variable};
-use crate::physics::power_unit::{Inputs, Parameters, State, OIL, PRESSURE};
+use crate::physics::power_unit::{Inputs, Parameters, State, OIL};
 use crate::solver::{self, StepControl, Tolerances};
 use crate::units::*;
 use crate::{real_out, real_var};
@@ -60,13 +60,16 @@ static VARIABLES: LazyLock<Vec<Variable<U>>> = LazyLock::new(|| {
             .display("l/min")
             .describe("Flow Q_demand drawn from the supply line (HydraulicActuator.supply_flow)"),
         // Outputs
-        real_out!(U, "supply_pressure", 10, PASCAL, |m: &U| m.s[PRESSURE])
+        real_out!(U, "supply_pressure", 10, PASCAL, |m: &U| m.p.pressure(&m.s))
             .output()
             .display("bar")
-            .describe("Supply pressure p_s, gauge (to HydraulicActuator.supply_pressure); not below -1 bar"),
+            .describe(
+                "Supply pressure p_s, gauge (to HydraulicActuator.supply_pressure); held at -1 bar \
+                 while a cavity is open",
+            ),
         real_out!(U, "relief_flow", 11, CUBIC_METRE_PER_SECOND, |m: &U| m
             .p
-            .relief_flow(m.s[PRESSURE]))
+            .relief_flow(m.p.pressure(&m.s)))
         .output()
         .display("l/min")
         .describe("Flow through the relief valve to tank, Q_r = K_r max(0, p_s - p_r)"),
@@ -74,7 +77,7 @@ static VARIABLES: LazyLock<Vec<Variable<U>>> = LazyLock::new(|| {
         .output()
         .display("l")
         .describe("Oil in the accumulator, V_oil = V_0 (1 - (P_0/P_s)^(1/n)) above the precharge, else 0"),
-        real_out!(U, "pump_power", 13, WATT, |m: &U| m.p.pump_power(m.s[PRESSURE]))
+        real_out!(U, "pump_power", 13, WATT, |m: &U| m.p.pump_power(m.p.pressure(&m.s)))
             .output()
             .describe("Hydraulic power of the pump, p_s Q_pump"),
         real_out!(U, "stored_energy", 14, JOULE, |m: &U| m.p.stored_energy(&m.s))
@@ -82,6 +85,13 @@ static VARIABLES: LazyLock<Vec<Variable<U>>> = LazyLock::new(|| {
             .describe(
                 "Energy stored from 0 gauge: V_line p_s^2/(2 beta) in the line's oil plus \
                  (P_s V_gas - P_0 V_0)/(n - 1) - p_atm V_oil in the gas",
+            ),
+        real_out!(U, "cavity_volume", 15, CUBIC_METRE, |m: &U| m.p.cavity_volume(&m.s))
+            .output()
+            .display("cm3")
+            .describe(
+                "Cavity in the supply line at the -1 bar floor: demand beyond the pump's delivery \
+                 met from the void, V_cav' = Q_demand + Q_r - Q_pump, refilled before the pressure rises",
             ),
         // Parameters
         real_var!(U, "pump_flow", 100, CUBIC_METRE_PER_SECOND, p.pump_flow)

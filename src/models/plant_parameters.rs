@@ -73,8 +73,9 @@ macro_rules! hydraulic_parameters {
         .describe("Pressure drop per metering edge at which nominal_flow is rated"),
     $crate::real_var!($m, "valve_natural_frequency", 110, $crate::units::RADIAN_PER_SECOND, $($p).+ . valve_natural_frequency)
         .parameter(1600.0)
+        .display("Hz")
         .positive()
-        .describe("Spool natural frequency w_v (seed 000: 1600 rad/s)"),
+        .describe("Spool natural frequency w_v, where the spool lags the command by 90 deg (seed 000: 1600 rad/s = 254.6 Hz)"),
     $crate::real_var!($m, "valve_damping", 111, $crate::units::ONE, $($p).+ . valve_damping)
         .parameter(0.5)
         .positive()

@@ -1,3 +1,6 @@
+//! Rod friction: the smooth Stribeck curve ([`Stribeck`]) and the LuGre
+//! model with a bristle state ([`LuGre`]).
+//!
 //! Smooth Stribeck friction, in the form of Simscape's Translational
 //! Friction block:
 //!
@@ -49,6 +52,61 @@ impl Stribeck {
     }
 }
 
+/// LuGre friction (Canudas de Wit, Olsson, Åström, Lischinsky, "A new
+/// model for control of systems with friction", IEEE Trans. Automatic
+/// Control 40(3), 1995): bristles of stiffness sigma_0 and damping sigma_1
+/// deflect by z,
+///
+/// z' = v - sigma_0 |v| z / g(v),  F_fr = sigma_0 z + sigma_1 z',
+/// g(v) = F_C + (F_brk - F_C) exp(-(v/v_St)^2),  v_St = sqrt(2) v_brk.
+///
+/// At rest under a force below F_brk the bristles hold it with a bounded
+/// deflection F / sigma_0 (no creep); sliding steadily, z = g(v)/sigma_0
+/// sign(v) and F_fr = g(v) sign(v). The viscous part is the load's damping.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LuGre {
+    pub coulomb: f64,
+    pub breakaway: f64,
+    pub breakaway_velocity: f64,
+    pub bristle_stiffness: f64,
+    pub bristle_damping: f64,
+}
+
+impl LuGre {
+    /// g(v) [N]: the steady sliding friction, F_C at speed, F_brk at rest.
+    pub fn steady(&self, v: f64) -> f64 {
+        let u = v / (std::f64::consts::SQRT_2 * self.breakaway_velocity);
+        self.coulomb + (self.breakaway - self.coulomb) * (-u * u).exp()
+    }
+
+    /// z' [m/s] at velocity v and bristle deflection z.
+    pub fn bristle_rate(&self, v: f64, z: f64) -> f64 {
+        v - self.bristle_stiffness * v.abs() * z / self.steady(v)
+    }
+
+    /// F_fr = sigma_0 z + sigma_1 z' [N], opposing the motion.
+    pub fn force(&self, v: f64, z: f64) -> f64 {
+        self.bristle_stiffness * z + self.bristle_damping * self.bristle_rate(v, z)
+    }
+
+    /// d(z')/dz = -sigma_0 |v| / g(v) [1/s]: how fast the bristles settle.
+    pub fn bristle_decay(&self, v: f64) -> f64 {
+        -self.bristle_stiffness * v.abs() / self.steady(v)
+    }
+
+    /// dF_fr/dv at z [N.s/m]: sigma_1 d(z')/dv, the bristles' damping, with
+    /// d(z')/dv = 1 - sigma_0 z (sign(v) g - |v| g') / g^2.
+    pub fn slope(&self, v: f64, z: f64) -> f64 {
+        let v_st = std::f64::consts::SQRT_2 * self.breakaway_velocity;
+        let u = v / v_st;
+        let g = self.steady(v);
+        let dg = -(self.breakaway - self.coulomb) * 2.0 * u / v_st * (-u * u).exp();
+        let sign = if v >= 0.0 { 1.0 } else { -1.0 };
+        self.bristle_damping
+            * (1.0 - self.bristle_stiffness * z * (sign * g - v.abs() * dg) / (g * g))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -92,5 +150,29 @@ mod tests {
                 "{v}: {numeric} vs {slope}"
             );
         }
+    }
+
+    #[test]
+    fn lugre_slides_at_the_steady_curve_and_its_slope_is_the_derivative() {
+        let f = LuGre {
+            coulomb: 40.0,
+            breakaway: 60.0,
+            breakaway_velocity: 1e-3,
+            bristle_stiffness: 1e7,
+            bristle_damping: 4.5e4,
+        };
+        for v in [-0.05, -1e-3, 2e-4, 3e-3] {
+            let z = f.steady(v) / f.bristle_stiffness * v.signum();
+            assert!(f.bristle_rate(v, z).abs() < 1e-12);
+            assert!((f.force(v, z) - f.steady(v) * v.signum()).abs() < 1e-9);
+            let h = 1e-9;
+            let numeric = (f.force(v + h, z * 0.5) - f.force(v - h, z * 0.5)) / (2.0 * h);
+            let slope = f.slope(v, z * 0.5);
+            assert!(
+                (numeric - slope).abs() < 1e-5 * slope.abs(),
+                "{v}: {numeric} vs {slope}"
+            );
+        }
+        assert_eq!(f.steady(0.0), 60.0);
     }
 }

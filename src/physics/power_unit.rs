@@ -25,7 +25,13 @@
 //! so the two states never drift apart.
 //!
 //! Pure oil cavitates: as in HydraulicActuator, the line cannot be drawn
-//! below -1 bar gauge; there a demand above the pump flow is not met.
+//! below -1 bar gauge. There it holds the floor p_v and opens a cavity
+//! V_cav' = Q_demand + Q_r - Q_pump (the demand is met from the cavity),
+//! closed again once the pump has refilled it. The pressure state xi
+//! carries it ([`crate::physics::hydraulic::floored`]): p_s = max(xi, p_v),
+//! V_cav = (p_v - xi) V_line/beta below the floor, where the accumulator is
+//! empty (its precharge is at least 0 gauge), so the line's equation
+//! V_line/beta xi' = Q_pump - Q_r - Q_demand holds on both sides.
 //!
 //! Stored energy, the work the oil has taken to reach p_s from 0 gauge,
 //! E = int_0^p_s p dV_stored: the line's compressed oil V_line p_s^2/(2 beta),
@@ -37,7 +43,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::fluid::ATMOSPHERIC_PRESSURE;
-use super::hydraulic::CAVITATION_PRESSURE;
+use super::hydraulic::{floored, CAVITATION_PRESSURE};
 
 /// Parameters, SI units; names as in docs/model-reference.md
 /// (HydraulicPowerUnit).
@@ -153,22 +159,27 @@ impl Parameters {
         self.line_volume / self.bulk_modulus + self.accumulator_capacitance(s)
     }
 
-    /// [p_s', V_oil'].
+    /// The supply pressure p_s at state s: the floor while a cavity is open.
+    pub fn pressure(&self, s: &State) -> f64 {
+        floored(s[PRESSURE])
+    }
+
+    /// V_cav [m3]: the cavity in the line at the floor (module documentation).
+    pub fn cavity_volume(&self, s: &State) -> f64 {
+        (CAVITATION_PRESSURE - s[PRESSURE]).max(0.0) * self.line_volume / self.bulk_modulus
+    }
+
+    /// [xi', V_oil'] (xi = p_s above the floor).
     pub fn derivatives(&self, u: &Inputs, s: &State) -> State {
         let p = s[PRESSURE];
         let net = self.pump_flow - self.relief_flow(p) - u.supply_flow;
-        if p <= CAVITATION_PRESSURE && net < 0.0 {
-            return [0.0, 0.0];
-        }
         let c_acc = self.accumulator_capacitance(s);
         let dp = net / (self.line_volume / self.bulk_modulus + c_acc);
         [dp, c_acc * dp]
     }
 
-    /// After every accepted integrator step: the cavitation floor, and the
-    /// oil volume back on the gas law.
+    /// After every accepted integrator step: the oil volume back on the gas law.
     pub fn project(&self, s: &mut State) {
-        s[PRESSURE] = s[PRESSURE].max(CAVITATION_PRESSURE);
         s[OIL] = self.accumulator_oil(s[PRESSURE]);
     }
 
@@ -180,7 +191,7 @@ impl Parameters {
     /// E [J]: energy stored in the line's oil and the accumulator's gas at
     /// the state, relative to 0 gauge (module documentation).
     pub fn stored_energy(&self, s: &State) -> f64 {
-        let p = s[PRESSURE];
+        let p = self.pressure(s);
         let line = self.line_volume * p * p / (2.0 * self.bulk_modulus);
         if !self.charged(p) {
             return line;

@@ -5,6 +5,8 @@
 //! * orifices:      Q_PA = K_v a_PA sqrt~(p_s - p_a),  Q_AT = K_v a_AT sqrt~(p_a - p_t),
 //!   Q_PB = K_v a_PB sqrt~(p_s - p_b),  Q_BT = K_v a_BT sqrt~(p_b - p_t)
 //! * into the ports: Q_A = Q_PA - Q_AT,  Q_B = Q_PB - Q_BT
+//! * a valve with unequal edges (`flow_ratio_b` r, a 2:1 valve for a 2:1
+//!   cylinder has r = 0.5) meters the B-side edges P -> B and B -> T with r K_v
 //!
 //! x_u > 0 is underlap (every edge open at null: the valve leaks
 //! Q_null = 2 K_v x_u sqrt((p_s - p_t)/2) with blocked ports), x_u < 0 is
@@ -59,14 +61,22 @@ pub fn openings(x_u: f64, x_s: f64) -> (f64, f64) {
     ((x_u + x_s).max(0.0), (x_u - x_s).max(0.0))
 }
 
+/// Orifice coefficients of the A-side edges (P -> A, A -> T) and of the
+/// B-side edges (P -> B, B -> T) [m3/(s.Pa^0.5)].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EdgeCoefficients {
+    pub a: f64,
+    pub b: f64,
+}
+
 /// The four edge flows of a spool at x_s (normalised, |x_s| <= 1) with
-/// underlap x_u, orifice coefficient K_v, supply and tank pressures p_s,
+/// underlap x_u, orifice coefficients K_v, supply and tank pressures p_s,
 /// p_t and port pressures p_a, p_b. The edges open in pairs (P -> A with
 /// B -> T, P -> B with A -> T); a closed pair passes nothing and costs no
 /// root.
 #[inline]
 pub fn edge_flows(
-    k_v: f64,
+    k_v: EdgeCoefficients,
     x_u: f64,
     x_s: f64,
     p_s: f64,
@@ -76,14 +86,18 @@ pub fn edge_flows(
 ) -> EdgeFlows {
     let (a_pa, a_pb) = openings(x_u, x_s);
     let (pa, bt) = if a_pa > 0.0 {
-        let k = k_v * a_pa;
-        (k * signed_sqrt(p_s - p_a), k * signed_sqrt(p_b - p_t))
+        (
+            k_v.a * a_pa * signed_sqrt(p_s - p_a),
+            k_v.b * a_pa * signed_sqrt(p_b - p_t),
+        )
     } else {
         (0.0, 0.0)
     };
     let (pb, at) = if a_pb > 0.0 {
-        let k = k_v * a_pb;
-        (k * signed_sqrt(p_s - p_b), k * signed_sqrt(p_a - p_t))
+        (
+            k_v.b * a_pb * signed_sqrt(p_s - p_b),
+            k_v.a * a_pb * signed_sqrt(p_a - p_t),
+        )
     } else {
         (0.0, 0.0)
     };
@@ -100,7 +114,7 @@ pub fn signed_sqrt_slope(dp: f64) -> f64 {
 /// Port conductances (-dQ_A/dp_a, -dQ_B/dp_b) [m3/(s.Pa)]: how fast the
 /// valve pulls each port pressure back towards its own balance.
 pub fn port_conductances(
-    k_v: f64,
+    k_v: EdgeCoefficients,
     x_u: f64,
     x_s: f64,
     p_s: f64,
@@ -110,8 +124,8 @@ pub fn port_conductances(
 ) -> (f64, f64) {
     let (a_pa, a_pb) = openings(x_u, x_s);
     (
-        k_v * (a_pa * signed_sqrt_slope(p_s - p_a) + a_pb * signed_sqrt_slope(p_a - p_t)),
-        k_v * (a_pb * signed_sqrt_slope(p_s - p_b) + a_pa * signed_sqrt_slope(p_b - p_t)),
+        k_v.a * (a_pa * signed_sqrt_slope(p_s - p_a) + a_pb * signed_sqrt_slope(p_a - p_t)),
+        k_v.b * (a_pb * signed_sqrt_slope(p_s - p_b) + a_pa * signed_sqrt_slope(p_b - p_t)),
     )
 }
 
@@ -135,15 +149,16 @@ mod tests {
     #[test]
     fn critically_centred_spool_opens_one_path_each_way() {
         let (kv, ps, pt, pa, pb) = (2e-8, 16e6, 0.0, 5e6, 8e6);
-        let q = edge_flows(kv, 0.0, 0.3, ps, pt, pa, pb);
+        let k = EdgeCoefficients { a: kv, b: kv };
+        let q = edge_flows(k, 0.0, 0.3, ps, pt, pa, pb);
         assert_eq!((q.at, q.pb), (0.0, 0.0));
         assert!((q.pa - kv * 0.3 * signed_sqrt(ps - pa)).abs() < 1e-20);
         assert!((q.bt - kv * 0.3 * signed_sqrt(pb - pt)).abs() < 1e-20);
-        let q = edge_flows(kv, 0.0, -0.3, ps, pt, pa, pb);
+        let q = edge_flows(k, 0.0, -0.3, ps, pt, pa, pb);
         assert_eq!((q.pa, q.bt), (0.0, 0.0));
         // Overlap: nothing flows inside the dead band.
         assert_eq!(
-            edge_flows(kv, -0.05, 0.04, ps, pt, pa, pb),
+            edge_flows(k, -0.05, 0.04, ps, pt, pa, pb),
             EdgeFlows::default()
         );
     }
