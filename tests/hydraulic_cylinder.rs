@@ -25,6 +25,8 @@ struct Case {
     tolerance: [f64; 5],
     /// Smooth motion: the error is first order in the step.
     first_order: bool,
+    /// friction_model = lugre on both sides.
+    lugre: bool,
 }
 
 const FRICTION: [(&str, f64); 4] = [
@@ -44,7 +46,7 @@ fn valve_steps(t: f64) -> f64 {
     }
 }
 
-const CASES: [Case; 3] = [
+const CASES: [Case; 6] = [
     Case {
         // The valve steps of the accuracy tests, against a 200 N load.
         name: "valve steps",
@@ -54,6 +56,7 @@ const CASES: [Case; 3] = [
         cylinder: &[],
         tolerance: [0.01; 5],
         first_order: true,
+        lugre: false,
     },
     Case {
         name: "valve steps, with seal friction",
@@ -63,6 +66,7 @@ const CASES: [Case; 3] = [
         cylinder: &FRICTION,
         tolerance: [0.01; 5],
         first_order: true,
+        lugre: false,
     },
     Case {
         // Full valve opening with friction: the piston hits the end stop at
@@ -77,14 +81,88 @@ const CASES: [Case; 3] = [
         cylinder: &FRICTION,
         tolerance: [0.06, 0.001, 0.1, 0.03, 0.15],
         first_order: false,
+        lugre: false,
+    },
+    Case {
+        // 3 kN on the closed valve for 0.1 s, then released: chamber A
+        // reaches the -1 bar floor and opens a cavity, refilled after. The
+        // lagged rod input shifts when A reaches the floor: p_a differs by
+        // 1.4 % of its range at 0.1 ms (measured), first order in the step.
+        name: "3 kN apply and release, cavity in A",
+        stop: 0.2,
+        valve: |_| 0.0,
+        external_force: |t| if t < 0.1 { 3000.0 } else { 0.0 },
+        cylinder: &[],
+        tolerance: [0.01, 0.01, 0.01, 0.02, 0.01],
+        first_order: true,
+        lugre: false,
+    },
+    Case {
+        name: "valve steps, datasheet effects",
+        stop: 0.2,
+        valve: valve_steps,
+        external_force: |_| 200.0,
+        cylinder: &DATASHEET,
+        tolerance: [0.01; 5],
+        first_order: true,
+        lugre: false,
+    },
+    Case {
+        // The bristles (1e7 N/m on 50 kg) are a stiff spring across the
+        // lagged coupling: force 1.3 % of its range at 0.1 ms (measured).
+        name: "valve steps, LuGre friction",
+        stop: 0.2,
+        valve: valve_steps,
+        external_force: |_| 200.0,
+        cylinder: &FRICTION,
+        tolerance: [0.02, 0.01, 0.02, 0.02, 0.02],
+        first_order: true,
+        lugre: true,
     },
 ];
+
+/// The datasheet-native additions, each on.
+const DATASHEET: [(&str, f64); 8] = [
+    ("flow_ratio_b", 0.7),
+    ("rod_diameter_a", 0.004),
+    ("spool_velocity_limit", 200.0),
+    ("relief_pressure", 12e6),
+    ("makeup_flow_gain", 1e-9),
+    ("tank_pressure", 2e5),
+    ("valve_underlap", 0.01),
+    ("piston_leakage", 1e-13),
+];
+
+/// Instantiate with `reals` (and friction_model = lugre), initialise.
+fn start<M: actuator_fmus::fmi2::FmuModel>(reals: &[(&str, f64)], lugre: bool) -> Sim<M> {
+    use actuator_fmus::fmi2::instance::Value;
+    use actuator_fmus::fmi2::{BaseType, Instance};
+    let mut inst = Instance::<M>::in_process("test");
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    for (name, x) in reals {
+        inst.set(BaseType::Real, &[common::vr::<M>(name)], |_| {
+            Value::Real(*x)
+        })
+        .unwrap();
+    }
+    if lugre {
+        inst.set(
+            BaseType::Integer,
+            &[common::vr::<M>("friction_model")],
+            |_| Value::Integer(2),
+        )
+        .unwrap();
+    }
+    inst.exit_initialization_mode().unwrap();
+    Sim { inst, time: 0.0 }
+}
 
 /// Records of the five signals at every communication point.
 type Record = Vec<[f64; 5]>;
 
 fn actuator(case: &Case, h: f64) -> Record {
-    let mut a = Sim::<HydraulicActuator>::new(case.cylinder);
+    let mut a = start::<HydraulicActuator>(case.cylinder, case.lugre);
     let n = (case.stop / h).round() as usize;
     (0..n)
         .map(|_| {
@@ -97,7 +175,7 @@ fn actuator(case: &Case, h: f64) -> Record {
 }
 
 fn cylinder_on_load(case: &Case, h: f64) -> Record {
-    let mut c = Sim::<HydraulicCylinder>::new(case.cylinder);
+    let mut c = start::<HydraulicCylinder>(case.cylinder, case.lugre);
     let mut m = Sim::<LoadMass>::new(&[]);
     let n = (case.stop / h).round() as usize;
     (0..n)

@@ -207,11 +207,7 @@ impl FmuModel for HydraulicActuator {
             let r = rosenbrock::integrate(
                 |s| p.lugre_derivatives(e, u, s),
                 |s| p.lugre_stiff_diagonal(e, s),
-                |s| {
-                    let (mut body, z) = hydraulic::split(s);
-                    p.project(e, &mut body);
-                    *s = hydraulic::join(&body, z);
-                },
+                |s| p.project_lugre(e, s),
                 time,
                 time + step,
                 &mut s,

@@ -185,22 +185,8 @@ impl FmuModel for HydraulicCylinder {
             let mut s = hydraulic::join(&self.s, self.bristle);
             rosenbrock::integrate(
                 |s| p.lugre_rod_port_derivatives(e, command, s),
-                |s| {
-                    let (body, z) = hydraulic::split(s);
-                    let law = e.lugre_at(
-                        body[hydraulic::PRESSURE_A].max(-1e5),
-                        body[hydraulic::PRESSURE_B].max(-1e5),
-                    );
-                    let mut j = [0.0; 7];
-                    j[hydraulic::BRISTLE] = law.bristle_decay(body[hydraulic::VELOCITY]).min(0.0);
-                    let _ = z;
-                    j
-                },
-                |s| {
-                    let (mut body, z) = hydraulic::split(s);
-                    p.project(e, &mut body);
-                    *s = hydraulic::join(&body, z);
-                },
+                |s| p.lugre_rod_port_diagonal(e, s),
+                |s| p.project_lugre(e, s),
                 time,
                 time + step,
                 &mut s,

@@ -697,6 +697,24 @@ impl Parameters {
         join(&d, self.bristle_rate(e, &body, z))
     }
 
+    /// The rod port's stiff diagonal with LuGre's bristles: the chambers'
+    /// and d(z')/dz (the rod's velocity is an input, v' = 0).
+    pub fn lugre_rod_port_diagonal(&self, e: &Effects, s: &LuGreState) -> LuGreState {
+        let (body, _) = split(s);
+        let mut j = self.stiff_diagonal(e, &body);
+        j[VELOCITY] = 0.0;
+        let (p_a, p_b) = self.pressures(e, &body);
+        let decay = e.lugre_at(p_a, p_b).bristle_decay(body[VELOCITY]);
+        join(&j, decay.min(0.0))
+    }
+
+    /// [`Self::project`] on a LuGre state (z needs none).
+    pub fn project_lugre(&self, e: &Effects, s: &mut LuGreState) {
+        let (mut body, z) = split(s);
+        self.project(e, &mut body);
+        *s = join(&body, z);
+    }
+
     /// [`Self::stiff_diagonal`] with LuGre's bristles: the bristle damping
     /// in d(v')/dv and d(z')/dz = -sigma_0 |v| / g(v).
     pub fn lugre_stiff_diagonal(&self, e: &Effects, s: &LuGreState) -> LuGreState {
