@@ -12,9 +12,20 @@ HydraulicActuator).
 5. relief characteristic: chamber pressure versus relief flow, dead-headed;
 6. hydraulic stiffness over the stroke, pure oil and with entrained air.
 
+And the datasheet-native additions (hydraulic_datasheet.{png,csv}):
+
+7. relief p-Q characteristic at the default gain, beside its datasheet
+   override (10 bar at 20 l/min);
+8. spool frequency response at +-10, +-25 and +-100 % with a spool velocity
+   limit (large signals respond slower);
+9. a load held below breakaway, smooth curve against LuGre;
+10. oil balance of 3 kN applied to a closed valve and released: chamber A's
+    oil and cavity (the clamp this replaced created 2.25 %, as documented).
+
 Writes hydraulic_characterisation.{png,csv} (one CSV, a `curve` column per
-row) into the report folder and prints a summary whose lines start with
-"characterisation:". Usage: hydraulic_characterisation.py FMU OUT_DIR
+row) and hydraulic_datasheet.{png,csv} into the report folder and prints a
+summary whose lines start with "characterisation:". Usage:
+hydraulic_characterisation.py FMU OUT_DIR
 """
 
 import csv
@@ -27,6 +38,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import matplotlib.ticker
 import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
@@ -144,6 +156,169 @@ def stiffness(fmu: Fmu):
     return xs, curves
 
 
+def run_with(fmu: Fmu, params: dict, ints: dict, inputs, stop: float, step: float, outputs: list[str]):
+    """As Fmu.run, also setting Integer (Enumeration) parameters; a row per step."""
+    s = FMU2Slave(guid=fmu.md.guid, unzipDirectory=fmu.dir,
+                  modelIdentifier=fmu.md.coSimulation.modelIdentifier, instanceName="d")
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    for k, v in params.items():
+        s.setReal([fmu.vr[k]], [float(v)])
+    for k, v in ints.items():
+        s.setInteger([fmu.vr[k]], [int(v)])
+    s.exitInitializationMode()
+    out_vrs = [fmu.vr[o] for o in outputs]
+    rows = [[0.0] + s.getReal(out_vrs)]
+    for i in range(int(round(stop / step))):
+        t = i * step
+        u = inputs(t)
+        if u:
+            s.setReal([fmu.vr[k] for k in u], [float(x) for x in u.values()])
+        s.doStep(t, step)
+        rows.append([t + step] + s.getReal(out_vrs))
+    s.terminate()
+    s.freeInstance()
+    return np.array(rows)
+
+
+RELIEF_GAIN = 3.3e-10  # the default relief_flow_gain: 20 l/min at 10 bar override
+
+
+def relief_datasheet(fmu: Fmu):
+    """Dead-headed chamber A at the default relief gain: pressure against relief flow."""
+    p_cr = 100e5
+    pts = []
+    for u in np.linspace(0.1, 1.0, 10):
+        pa, qs = fmu.steady({"relief_pressure": p_cr, "position_start": 0.079}, {"valve_command": u}, 0.3, 1e-3,
+                            ["pressure_a", "supply_flow"])
+        pts.append((u, pa, qs))
+    return p_cr, np.array(pts)
+
+
+SPOOL_LIMIT = 500.0  # 1/s: above the +-25 % response's peak speed at w_v (400 1/s), below +-100 %'s (1600)
+
+
+def spool_response(fmu: Fmu):
+    """Amplitude ratio and phase of the spool to a command sine, per amplitude, with a velocity limit."""
+    freqs = np.geomspace(20.0, 600.0, 12)
+    curves = []
+    for amp in [0.1, 0.25, 1.0]:
+        pts = []
+        for f in freqs:
+            w = 2 * math.pi * f
+            h = min(1e-5, 1 / (f * 200))
+            stop = max(0.03, 8 / f)
+            r = run_with(fmu, dict(BLOCKED, spool_velocity_limit=SPOOL_LIMIT), {},
+                         lambda t: {"valve_command": amp * math.sin(w * (t + h / 2))}, stop, h, ["spool_position"])
+            keep = r[:, 0] > stop / 2
+            t, y = r[keep, 0], r[keep, 1]
+            m = np.column_stack([np.sin(w * t), np.cos(w * t)])
+            (a, b), *_ = np.linalg.lstsq(m, y, rcond=None)
+            pts.append((f, math.hypot(a, b) / amp, math.degrees(math.atan2(b, a))))
+        curves.append((amp, np.array(pts)))
+    return curves
+
+
+def held_load(fmu: Fmu):
+    """40 N below a 50 N Coulomb friction, the oil neither pushing nor springing the piston
+    (equal areas, chambers joined by a leak): smooth curve (1) and LuGre (2)."""
+    params = {"rod_diameter_a": D_R, "piston_leakage": 1e-8, "coulomb_friction": 50.0, "breakaway_friction": 75.0}
+    out = {}
+    for model in [1, 2]:
+        out[model] = run_with(fmu, params, {"friction_model": model}, lambda t: {"external_force": 40.0}, 1.0, 1e-4,
+                              ["position", "friction_force"])
+    return out
+
+
+def oil_balance(fmu: Fmu):
+    """3 kN on a closed valve for 0.1 s, then released: oil in chamber A, (V_a - V_cav) exp(p_a/beta)."""
+    r = run_with(fmu, {}, {}, lambda t: {"external_force": 3000.0 if t < 0.1 - 1e-9 else 0.0}, 1.0, 1e-4,
+                 ["position", "pressure_a", "cavity_volume_a"])
+    v_a = 1e-6 + A_A * r[:, 1]
+    oil = (v_a - r[:, 3]) * np.exp(r[:, 2] / 1.3e9)
+    return r, oil / oil[0] - 1.0
+
+
+def datasheet_page(fmu: Fmu, out_dir: Path) -> None:
+    """The datasheet-native additions' figure, CSV and summary lines."""
+    p_cr, rl = relief_datasheet(fmu)
+    sp = spool_response(fmu)
+    held = held_load(fmu)
+    ob, oil = oil_balance(fmu)
+
+    rows = [["curve", "parameter", "x", "y", "z"]]
+    rows += [["relief_default_gain", f"p_cr={p_cr:g}", qs, pa, u] for u, pa, qs in rl]
+    for amp, pts in sp:
+        rows += [["spool_response", f"amplitude={amp:g};spool_velocity_limit={SPOOL_LIMIT:g}", f, g, ph]
+                 for f, g, ph in pts]
+    for model, r in held.items():
+        rows += [["held_load", "friction_model=" + ("smooth" if model == 1 else "lugre"), t, x, fr]
+                 for t, x, fr in r[::50]]
+    rows += [["oil_balance_a", "3kN_release", t, d, c] for (t, _, _, c), d in zip(ob[::50], oil[::50])]
+    with open(out_dir / "hydraulic_datasheet.csv", "w", newline="") as f:
+        csv.writer(f).writerows(rows)
+
+    fig, axes = plt.subplots(2, 3, figsize=(15, 8))
+    ax = axes[0, 0]
+    ax.plot(rl[:, 2] * 6e4, rl[:, 1] / 1e5, "o", ms=4, label="FMU: dead-headed chamber A")
+    q = np.linspace(0, 20 / 6e4, 50)
+    ax.plot(q * 6e4, (p_cr + q / RELIEF_GAIN) / 1e5, "k--", lw=0.8,
+            label="p_t + p_cr + Q / K_r, K_r = 20 l/min / 10 bar")
+    ax.plot([20], [(p_cr + 20 / 6e4 / RELIEF_GAIN) / 1e5], "rs", label="datasheet: 10 bar override at 20 l/min")
+    ax.set(xlabel="relief flow [l/min]", ylabel="chamber pressure [bar]",
+           title=f"Relief p-Q at the default gain (p_cr {p_cr / 1e5:.0f} bar)")
+    ax.legend(fontsize=8)
+    styles = {0.1: ("o-", 6), 0.25: ("s--", 3), 1.0: ("^-", 3)}
+    ax = axes[0, 1]
+    for amp, pts in sp:
+        mark, ms = styles[amp]
+        ax.semilogx(pts[:, 0], 20 * np.log10(pts[:, 1]), mark, ms=ms, label=f"+-{amp * 100:g} %")
+    ax.set(xlabel="frequency [Hz]", ylabel="spool / command [dB]",
+           title=f"Spool amplitude, velocity limit {SPOOL_LIMIT:g} 1/s")
+    ax.legend(fontsize=8)
+    ax = axes[0, 2]
+    for amp, pts in sp:
+        mark, ms = styles[amp]
+        ax.semilogx(pts[:, 0], pts[:, 2], mark, ms=ms, label=f"+-{amp * 100:g} %")
+    ax.axhline(-90, color="k", lw=0.6, ls=":")
+    ax.set(xlabel="frequency [Hz]", ylabel="phase [deg]",
+           title="Spool phase (a datasheet's frequency: -90 deg)")
+    ax.legend(fontsize=8)
+    ax = axes[1, 0]
+    for model, r in held.items():
+        ax.plot(r[:, 0], (r[:, 1] - 0.04) * 1e6, label=("smooth curve: creeps" if model == 1 else "LuGre: sticks"))
+    ax.axhline(40.0 / 1e7 * 1e6, color="k", lw=0.6, ls=":", label="F / sigma_0 (bristle deflection)")
+    ax.set(xlabel="time [s]", ylabel="displacement [um]", title="40 N held below a 50 N Coulomb friction")
+    ax.legend(fontsize=8)
+    ax = axes[1, 1]
+    ax.plot(ob[:, 0], oil * 100, label="after (cavity): change of chamber A's oil")
+    ax.axhline(2.25, color="r", ls="--", lw=0.8, label="before (clamp): +2.25 % after release, as documented")
+    ax.set(xlabel="time [s]", ylabel="chamber A's oil, change [%]", ylim=(-0.2, 2.6),
+           title="3 kN on a closed valve for 0.1 s, released")
+    ax.legend(fontsize=8, loc="center right")
+    ax = axes[1, 2]
+    ax.plot(ob[:, 0], ob[:, 3] * 1e6, color="tab:orange")
+    ax.set(xlabel="time [s]", ylabel="cavity_volume_a [cm3]", title="The same: chamber A's cavity")
+    for a in (axes[0, 1], axes[0, 2]):
+        a.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    for a in axes.flat:
+        a.grid(True, alpha=0.4)
+    fig.tight_layout()
+    fig.savefig(out_dir / "hydraulic_datasheet.png", dpi=110)
+
+    print(f"characterisation: relief at the default gain, u = 1: {rl[-1, 1] / 1e5:.3f} bar passing "
+          f"{rl[-1, 2] * 6e4:.3f} l/min (p_cr + Q/K_r = {(p_cr + rl[-1, 2] / RELIEF_GAIN) / 1e5:.3f} bar)")
+    for amp, pts in sp:
+        f90 = np.interp(-90.0, pts[::-1, 2], pts[::-1, 0])
+        print(f"characterisation: spool +-{amp * 100:g} % with a {SPOOL_LIMIT:g} 1/s limit: -90 deg at {f90:.1f} Hz")
+    drift = {m: r[-1, 1] - 0.04 for m, r in held.items()}
+    print(f"characterisation: 40 N below breakaway for 1 s: smooth curve moves {drift[1] * 1e3:.4f} mm, "
+          f"LuGre {drift[2] * 1e6:.3f} um (F/sigma_0 = 4 um)")
+    print(f"characterisation: 3 kN apply/release: chamber A's oil changes by at most {np.abs(oil).max():.2e}, "
+          f"piston ends {(ob[-1, 1] - 0.04) * 1e6:.4f} um from its start; largest cavity {ob[:, 3].max() * 1e6:.4f} cm3")
+
+
 def main(fmu_path: str, out: str) -> None:
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -154,6 +329,7 @@ def main(fmu_path: str, out: str) -> None:
         fr_params, fr = stribeck(fmu)
         p_cr, k_r, rl = relief(fmu)
         xs, st = stiffness(fmu)
+        datasheet_page(fmu, out_dir)
 
     rows = [["curve", "parameter", "x", "y", "z"]]
     for load, pts in fg:
