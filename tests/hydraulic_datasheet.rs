@@ -553,3 +553,25 @@ fn lugre_slides_with_the_steady_curve_above_breakaway() {
         assert!((f_ext + f - b * v - g).abs() < 1e-4 * g);
     }
 }
+
+#[test]
+fn lugre_without_coulomb_friction_and_unknown_friction_models_are_refused() {
+    use actuator_fmus::fmi2::instance::Value;
+    use actuator_fmus::fmi2::{BaseType, Instance};
+    type H = actuator_fmus::models::HydraulicActuator;
+    let mut inst = Instance::<H>::in_process("test");
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    let model = [common::vr::<H>("friction_model")];
+    let err = inst
+        .set(BaseType::Integer, &model, |_| Value::Integer(3))
+        .unwrap_err()
+        .message;
+    println!("friction_model = 3: {err}");
+    assert!(err.contains("friction_model"), "{err}");
+    inst.set(BaseType::Integer, &model, |_| Value::Integer(2))
+        .unwrap();
+    let err = inst.exit_initialization_mode().unwrap_err().message;
+    println!("lugre with coulomb_friction = 0: {err}");
+    assert!(err.contains("coulomb_friction"), "{err}");
+}
