@@ -296,8 +296,8 @@
       <Unknown index="12" dependencies="23 24"/>
       <Unknown index="13" dependencies="3"/>
       <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies=""/>
+      <Unknown index="15" dependencies="2"/>
+      <Unknown index="16" dependencies="2"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="4" dependencies="2 3 17 18 29 36 38"/>
@@ -311,8 +311,8 @@
       <Unknown index="12" dependencies="23 24 30 32"/>
       <Unknown index="13" dependencies="3 36 38"/>
       <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies=""/>
+      <Unknown index="15" dependencies="2"/>
+      <Unknown index="16" dependencies="2"/>
       <Unknown index="49" dependencies="17 18 29 44"/>
       <Unknown index="50" dependencies="17 44"/>
       <Unknown index="51" dependencies="17 18"/>

@@ -85,6 +85,24 @@ fn operating_points(name: &str) -> Vec<OperatingPoint> {
             parameters: &[],
             inputs: &[("rod_position", 0.081), ("rod_velocity", 0.0)],
         });
+        for (what, v) in [
+            ("rod extending at 0.2 m/s: a cavity in A", 0.2),
+            ("rod retracting at 0.2 m/s: a cavity in B", -0.2),
+        ] {
+            // A valve too small to refill the chambers and a rod moving one
+            // way (its start value, wiggled by +-0.05 m/s): the growing
+            // chamber reaches the -1 bar floor within the first steps, and
+            // V_cav = (p_v - xi) V(x) / beta then reads rod_position.
+            points.push(OperatingPoint {
+                what,
+                parameters: if v > 0.0 {
+                    &[("nominal_flow", 1e-12), ("rod_velocity", 0.2)]
+                } else {
+                    &[("nominal_flow", 1e-12), ("rod_velocity", -0.2)]
+                },
+                inputs: &[],
+            });
+        }
     }
     points
 }

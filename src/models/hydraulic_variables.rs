@@ -43,8 +43,9 @@ pub fn friction_model_of(v: i32) -> FrictionModel {
     }
 }
 
-/// Outputs 13-20. `stiffness: [..]` and `friction: [..]` name the inputs
-/// hydraulic_stiffness and friction_force read directly (the rod port of
+/// Outputs 13-24. `stiffness: [..]` and `friction: [..]` name the inputs
+/// hydraulic_stiffness (and the cavity volumes, V_i(x) / beta) and
+/// friction_force read directly (the rod port of
 /// HydraulicCylinder; none for HydraulicActuator, whose rod is a state).
 #[macro_export]
 macro_rules! hydraulic_outputs {
@@ -116,6 +117,7 @@ macro_rules! hydraulic_outputs {
                 .0)
             .output()
             .display("cm3")
+            .feedthrough(&[$($st),*])
             .describe(
                 "Cavity in chamber A (pure oil at the -1 bar floor): the volume the oil does not fill; \
                  V_cav' = V' - Q, so no oil is created",
@@ -126,6 +128,7 @@ macro_rules! hydraulic_outputs {
                 .1)
             .output()
             .display("cm3")
+            .feedthrough(&[$($st),*])
             .describe(
                 "Cavity in chamber B (pure oil at the -1 bar floor): the volume the oil does not fill; \
                  V_cav' = V' - Q, so no oil is created",
