@@ -140,7 +140,8 @@ fn hydraulic_actuator_description_is_consistent() {
 
 #[test]
 fn initial_pressure_a_depends_on_what_alpha_and_pb_depend_on() {
-    // pressure_a_start = alpha * pressure_b_start: diameters and p_b0, and
+    // pressure_a_start = alpha * pressure_b_start: diameters (with a double
+    // rod's rod_diameter_a) and p_b0, and
     // start_in_equilibrium, which replaces it by (A_b p_b0 - F_ext(0)) / A_a
     // (seen at the generic point, where external_force is not 0).
     let vars = HydraulicActuator::variables();
@@ -153,6 +154,7 @@ fn initial_pressure_a_depends_on_what_alpha_and_pb_depend_on() {
     let mut want = vec![
         idx("piston_diameter"),
         idx("rod_diameter"),
+        idx("rod_diameter_a"),
         idx("pressure_b_start"),
         idx("start_in_equilibrium"),
     ];
