@@ -196,9 +196,15 @@ SECTIONS = [
             'command, critically centred and with underlap 0.005 and 0.02. Stribeck curve: friction force versus velocity along a slow\n'
             'command ramp through zero (underlap 0.5, the hydraulic force at null balanced), beside the documented law. Relief\n'
             "characteristic: a dead-headed chamber's pressure versus the flow its relief valve passes, beside p<sub>cr</sub> + Q/K<sub>r</sub>.\n"
-            'Stiffness over the stroke: pure oil and 1 % entrained air, at the default start pressures and at p<sub>b</sub> = 10 bar.</p>'),
-        "figures": [("hydraulic_characterisation.png", "HydraulicActuator characterisation")],
-        "data": ["hydraulic_characterisation.csv"],
+            'Stiffness over the stroke: pure oil and 1 % entrained air, at the default start pressures and at p<sub>b</sub> = 10 bar.</p>\n'
+            '<p>Datasheet-native additions: the relief valve\'s p-Q curve at the default gain (referenced to tank) beside its datasheet\n'
+            'override; the spool\'s frequency response at +-10, 25 and 100 % command with a spool velocity limit, where large commands\n'
+            'respond slower; a load held below breakaway with the smooth curve (it creeps) and LuGre (it stays put); and the oil\n'
+            'balance of a 3 kN apply/release with the valve closed, before (the -1 bar clamp created oil) and after (the cavity).</p>'),
+        "figures": [("hydraulic_characterisation.png", "HydraulicActuator characterisation"),
+                    ("hydraulic_datasheet.png", "Datasheet-native additions: relief to tank, spool velocity limit, "
+                     "LuGre, the cavity's oil balance")],
+        "data": ["hydraulic_characterisation.csv", "hydraulic_datasheet.csv"],
         "prefix": "characterisation:",
     },
     {
