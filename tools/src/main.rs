@@ -57,6 +57,9 @@ enum Command {
     Tune(cli_seed000::TuneArgs),
     /// Seed 000 Fig. 8: electric open-loop dominant poles vs the load zero per compensation gain.
     Fig8Poles(cli_seed000::Fig8Args),
+    /// What an FMU (.fmu) or SSP system (.ssp) holds: header, default experiment, platforms,
+    /// every variable with its attributes; a system's components, connections and parameter bindings.
+    Info(runner::info::InfoArgs),
     /// Co-simulate a system (.ssp) or one FMU (.fmu) with a fixed-step master; CSV of chosen variables.
     Run(runner::RunArgs),
     /// Design study of a system (.ssp) or FMU (.fmu): a grid or Latin hypercube of parameter values, metrics of the recorded signals, one CSV row per design, in parallel threads.
@@ -107,6 +110,7 @@ fn run(command: Command) -> Result<()> {
         }
         Command::Tune(args) => cli_seed000::tune(&args),
         Command::Fig8Poles(args) => cli_seed000::fig8_poles(&args),
+        Command::Info(args) => runner::info::info(&args),
         Command::Run(args) => runner::run(&args),
         Command::Sweep(args) => runner::sweep::sweep(&args),
         Command::Table1(args) => cli_sea::table1(&args),

@@ -12,10 +12,12 @@
 //!   hypercubes), metrics of the recorded signals, one CSV row per design;
 //!   `sweep::serve`, a process answering ranges of designs (Dask workers)
 //! * `fmu_log`: what the FMUs log, attached to the error of a failed call
+//! * `info`: `actuator-fmus info`, what an .fmu or .ssp holds
 
 mod args;
 pub mod designs;
 mod fmu_log;
+pub mod info;
 pub mod inputs;
 mod master;
 pub mod metrics;

@@ -1,7 +1,9 @@
 //! What the runner needs from an FMU's modelDescription.xml: variables with
 //! their type, causality, unit and enumeration items, and the default
-//! experiment. Read with quick-xml here because the importer's schema
-//! leaves out Real units and enumeration items.
+//! experiment; and, for `actuator-fmus info`, the rest a user reads
+//! ([`Details`]: header, display units, start, min/max, descriptions).
+//! Read with quick-xml here because the importer's schema leaves out Real
+//! units and enumeration items.
 
 use anyhow::{Context, Result};
 use serde::Deserialize;
@@ -74,7 +76,14 @@ impl ModelInfo {
     }
 
     pub fn parse(xml: &str) -> Result<Self> {
+        Ok(Self::parse_with_details(xml)?.0)
+    }
+
+    /// The runner's view and, in the same order of variables, what `info`
+    /// shows besides.
+    pub fn parse_with_details(xml: &str) -> Result<(Self, Details)> {
         let md: Md = quick_xml::de::from_str(xml).context("cannot read modelDescription.xml")?;
+        let details = Details::of(&md);
         let types = md
             .type_definitions
             .map(|t| t.simple_type)
@@ -130,20 +139,174 @@ impl ModelInfo {
             .co_simulation
             .map(|c| (c.can_get_and_set_state, c.can_serialize_state))
             .unwrap_or_default();
-        Ok(ModelInfo {
+        let info = ModelInfo {
             model_name: md.model_name,
             vars,
             experiment,
             can_get_and_set_state: flag(get_and_set),
             can_serialize_state: flag(serialize),
-        })
+        };
+        Ok((info, details))
+    }
+}
+
+/// What `actuator-fmus info` shows of an FMU beyond [`ModelInfo`]:
+/// attribute values as the file writes them.
+#[derive(Debug, Clone, Default)]
+pub struct Details {
+    /// Empty when the file gives none.
+    pub fmi_version: String,
+    pub guid: Option<String>,
+    pub description: Option<String>,
+    pub author: Option<String>,
+    pub version: Option<String>,
+    pub license: Option<String>,
+    pub generation_tool: Option<String>,
+    pub generation_date_and_time: Option<String>,
+    /// "CoSimulation", "ModelExchange": the interfaces the file declares.
+    pub interfaces: Vec<String>,
+    pub tolerance: Option<f64>,
+    pub units: Vec<UnitDef>,
+    /// One per variable, in the order of [`ModelInfo::vars`].
+    pub vars: Vec<VarDetails>,
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct UnitDef {
+    pub name: String,
+    /// (name, factor, offset): display = factor * value + offset.
+    pub display_units: Vec<(String, f64, f64)>,
+}
+
+/// A variable's attributes as written, its declared type's filling in
+/// what the variable leaves out (FMI 2.0 section 2.2.7).
+#[derive(Debug, Clone, Default)]
+pub struct VarDetails {
+    pub description: Option<String>,
+    pub initial: Option<String>,
+    pub declared_type: Option<String>,
+    pub quantity: Option<String>,
+    pub display_unit: Option<String>,
+    pub start: Option<String>,
+    pub min: Option<String>,
+    pub max: Option<String>,
+    pub nominal: Option<String>,
+    /// Enumeration items' descriptions, in the order of [`VarInfo::items`].
+    pub item_descriptions: Vec<Option<String>>,
+}
+
+impl Details {
+    fn of(md: &Md) -> Details {
+        let types: &[SimpleType] = md.type_definitions.as_ref().map_or(&[], |t| &t.simple_type);
+        let vars = md
+            .model_variables
+            .scalar_variable
+            .iter()
+            .map(|sv| {
+                let own = sv.attrs();
+                let ty = own
+                    .and_then(|a| a.declared_type.as_ref())
+                    .and_then(|n| types.iter().find(|t| &t.name == n));
+                let inherited = ty.and_then(|t| t.real.as_ref().or(t.integer.as_ref()));
+                let pick = |f: fn(&Attrs) -> &Option<String>| {
+                    own.and_then(|a| f(a).clone())
+                        .or_else(|| inherited.and_then(|a| f(a).clone()))
+                };
+                VarDetails {
+                    description: sv.description.clone(),
+                    initial: sv.initial.clone(),
+                    declared_type: own.and_then(|a| a.declared_type.clone()),
+                    quantity: pick(|a| &a.quantity)
+                        .or_else(|| ty.and_then(|t| t.enumeration.as_ref()?.quantity.clone())),
+                    display_unit: pick(|a| &a.display_unit),
+                    start: own.and_then(|a| a.start.clone()),
+                    min: pick(|a| &a.min),
+                    max: pick(|a| &a.max),
+                    nominal: pick(|a| &a.nominal),
+                    item_descriptions: ty
+                        .and_then(|t| t.enumeration.as_ref())
+                        .map(|e| e.item.iter().map(|i| i.description.clone()).collect())
+                        .unwrap_or_default(),
+                }
+            })
+            .collect();
+        let units = md
+            .unit_definitions
+            .as_ref()
+            .map(|u| {
+                u.unit
+                    .iter()
+                    .map(|u| UnitDef {
+                        name: u.name.clone(),
+                        display_units: u
+                            .display_unit
+                            .iter()
+                            .map(|d| {
+                                (
+                                    d.name.clone(),
+                                    d.factor.unwrap_or(1.0),
+                                    d.offset.unwrap_or(0.0),
+                                )
+                            })
+                            .collect(),
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        let mut interfaces = Vec::new();
+        if md.co_simulation.is_some() {
+            interfaces.push("CoSimulation".to_string());
+        }
+        if md.model_exchange.is_some() {
+            interfaces.push("ModelExchange".to_string());
+        }
+        Details {
+            fmi_version: md.fmi_version.clone().unwrap_or_default(),
+            guid: md.guid.clone(),
+            description: md.description.clone(),
+            author: md.author.clone(),
+            version: md.version.clone(),
+            license: md.license.clone(),
+            generation_tool: md.generation_tool.clone(),
+            generation_date_and_time: md.generation_date_and_time.clone(),
+            interfaces,
+            tolerance: md.default_experiment.as_ref().and_then(|e| e.tolerance),
+            units,
+            vars,
+        }
+    }
+
+    /// The unit's display units, if the file defines the unit.
+    pub fn display_units(&self, unit: &str) -> &[(String, f64, f64)] {
+        self.units
+            .iter()
+            .find(|u| u.name == unit)
+            .map_or(&[], |u| &u.display_units)
     }
 }
 
 #[derive(Deserialize)]
 struct Md {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: Option<String>,
     #[serde(rename = "@modelName")]
     model_name: String,
+    #[serde(rename = "@guid")]
+    guid: Option<String>,
+    #[serde(rename = "@description")]
+    description: Option<String>,
+    #[serde(rename = "@author")]
+    author: Option<String>,
+    #[serde(rename = "@version")]
+    version: Option<String>,
+    #[serde(rename = "@license")]
+    license: Option<String>,
+    #[serde(rename = "@generationTool")]
+    generation_tool: Option<String>,
+    #[serde(rename = "@generationDateAndTime")]
+    generation_date_and_time: Option<String>,
+    #[serde(rename = "UnitDefinitions")]
+    unit_definitions: Option<UnitDefinitions>,
     #[serde(rename = "TypeDefinitions")]
     type_definitions: Option<TypeDefinitions>,
     #[serde(rename = "DefaultExperiment")]
@@ -152,6 +315,32 @@ struct Md {
     model_variables: ModelVariables,
     #[serde(rename = "CoSimulation")]
     co_simulation: Option<CoSimulationAttrs>,
+    #[serde(rename = "ModelExchange")]
+    model_exchange: Option<Ignored>,
+}
+
+#[derive(Deserialize)]
+struct UnitDefinitions {
+    #[serde(rename = "Unit", default)]
+    unit: Vec<Unit>,
+}
+
+#[derive(Deserialize)]
+struct Unit {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "DisplayUnit", default)]
+    display_unit: Vec<DisplayUnit>,
+}
+
+#[derive(Deserialize)]
+struct DisplayUnit {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@factor")]
+    factor: Option<f64>,
+    #[serde(rename = "@offset")]
+    offset: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -173,13 +362,17 @@ struct SimpleType {
     #[serde(rename = "@name")]
     name: String,
     #[serde(rename = "Real")]
-    real: Option<RealAttrs>,
+    real: Option<Attrs>,
+    #[serde(rename = "Integer")]
+    integer: Option<Attrs>,
     #[serde(rename = "Enumeration")]
     enumeration: Option<Items>,
 }
 
 #[derive(Deserialize)]
 struct Items {
+    #[serde(rename = "@quantity")]
+    quantity: Option<String>,
     #[serde(rename = "Item", default)]
     item: Vec<Item>,
 }
@@ -190,6 +383,8 @@ struct Item {
     name: String,
     #[serde(rename = "@value")]
     value: i32,
+    #[serde(rename = "@description")]
+    description: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -200,6 +395,8 @@ struct DefaultExperiment {
     stop_time: Option<f64>,
     #[serde(rename = "@stepSize")]
     step_size: Option<f64>,
+    #[serde(rename = "@tolerance")]
+    tolerance: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -218,28 +415,53 @@ struct ScalarVariable {
     causality: Option<String>,
     #[serde(rename = "@variability")]
     variability: Option<String>,
+    #[serde(rename = "@description")]
+    description: Option<String>,
+    #[serde(rename = "@initial")]
+    initial: Option<String>,
     #[serde(rename = "Real")]
-    real: Option<RealAttrs>,
+    real: Option<Attrs>,
     #[serde(rename = "Integer")]
-    integer: Option<Ignored>,
+    integer: Option<Attrs>,
     #[serde(rename = "Boolean")]
-    boolean: Option<Ignored>,
+    boolean: Option<Attrs>,
     #[serde(rename = "Enumeration")]
-    enumeration: Option<EnumAttrs>,
+    enumeration: Option<Attrs>,
+    #[serde(rename = "String")]
+    string: Option<Attrs>,
 }
 
+impl ScalarVariable {
+    fn attrs(&self) -> Option<&Attrs> {
+        self.real
+            .as_ref()
+            .or(self.integer.as_ref())
+            .or(self.boolean.as_ref())
+            .or(self.enumeration.as_ref())
+            .or(self.string.as_ref())
+    }
+}
+
+/// The type element's attributes, of a variable or a SimpleType (those
+/// that do not apply to a type are absent).
 #[derive(Deserialize)]
-struct RealAttrs {
+struct Attrs {
     #[serde(rename = "@declaredType")]
     declared_type: Option<String>,
+    #[serde(rename = "@quantity")]
+    quantity: Option<String>,
     #[serde(rename = "@unit")]
     unit: Option<String>,
-}
-
-#[derive(Deserialize)]
-struct EnumAttrs {
-    #[serde(rename = "@declaredType")]
-    declared_type: Option<String>,
+    #[serde(rename = "@displayUnit")]
+    display_unit: Option<String>,
+    #[serde(rename = "@start")]
+    start: Option<String>,
+    #[serde(rename = "@min")]
+    min: Option<String>,
+    #[serde(rename = "@max")]
+    max: Option<String>,
+    #[serde(rename = "@nominal")]
+    nominal: Option<String>,
 }
 
 #[derive(Deserialize)]
