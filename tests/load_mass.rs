@@ -107,6 +107,10 @@ fn run_against_closed_form(k: f64, b: f64, steps: &[(f64, f64)], h: f64, t_end: 
     [err[0] / peak[0], err[1] / peak[1], err[2] / peak[2]]
 }
 
+/// docs/model-reference.md: position, velocity and acceleration "agree to
+/// 1.5e-13 of their peaks" (measured at most 1.45e-13: K = B = 0, position).
+const DOCUMENTED: f64 = 1.5e-13;
+
 fn check(label: &str, rel: [f64; 3], limit: f64) {
     println!(
         "{label}: max error / peak: position {:.2e}, velocity {:.2e}, acceleration {:.2e}",
@@ -124,7 +128,7 @@ fn a_force_step_on_an_underdamped_spring_matches_the_closed_form() {
         0.5 * wn * (1.0 - zeta * zeta).sqrt() / (2.0 * std::f64::consts::PI)
     );
     let rel = run_against_closed_form(k, B, &[(0.0, 250.0)], 1e-4, 0.5);
-    check("K = 1e5 N/m, 250 N step", rel, 1e-10);
+    check("K = 1e5 N/m, 250 N step", rel, DOCUMENTED);
 }
 
 #[test]
@@ -132,10 +136,10 @@ fn b_force_step_without_spring_matches_the_closed_form() {
     // K = 0 (the default): v -> F/B with time constant M/B.
     println!("K = 0: time constant M/B = {:.2} ms", M / B * 1e3);
     let rel = run_against_closed_form(0.0, B, &[(0.0, 100.0)], 1e-4, 0.5);
-    check("K = 0, 100 N step", rel, 1e-10);
+    check("K = 0, 100 N step", rel, DOCUMENTED);
     // K = B = 0: a free mass, x = F t^2 / (2 M).
     let rel = run_against_closed_form(0.0, 0.0, &[(0.0, 100.0)], 1e-4, 0.5);
-    check("K = B = 0, 100 N step", rel, 1e-10);
+    check("K = B = 0, 100 N step", rel, DOCUMENTED);
 }
 
 #[test]
@@ -147,7 +151,7 @@ fn c_a_force_changing_at_step_boundaries_is_integrated_exactly() {
     check(
         "K = 2e4 N/m, B = 300 N.s/m, four force levels, 1 ms",
         rel,
-        1e-10,
+        DOCUMENTED,
     );
 }
 
@@ -180,7 +184,9 @@ fn d_results_do_not_depend_on_the_step_size() {
         dx / x_peak,
         dv / v_peak
     );
-    assert!(dx / x_peak < 1e-12 && dv / v_peak < 1e-12);
+    // docs/model-reference.md: "the same states at common times to 2e-13"
+    // (measured 1.04e-13 and 1.99e-13).
+    assert!(dx / x_peak < 2e-13 && dv / v_peak < 2e-13);
 }
 
 #[test]

@@ -58,17 +58,35 @@ fn a_undamped_spring_mode_rings_at_the_two_mass_frequency() {
             ("motor_angle_start", q_m0),
         ]);
         sim.set("motor_current", current);
+        // Closed form: d = d_ss + (d_0 - d_ss) cos(w t), tau_k = k d.
+        let d_ss = BETA * current / (I_M * w * w);
+        let exact = |t: f64| K * (d_ss + (q_m0 - d_ss) * (w * t).cos());
+        let amplitude = K * (q_m0 - d_ss).abs();
         let (mut t, mut x) = (vec![0.0], vec![sim.get("spring_torque") - tau_mean]);
+        let mut err = (sim.get("spring_torque") - exact(0.0)).abs();
         sim.run_until(0.5, 1e-4, |s| {
             t.push(s.time);
             x.push(s.get("spring_torque") - tau_mean);
+            err = err.max((s.get("spring_torque") - exact(s.time)).abs());
         });
         let c = zero_crossings(&t, &x);
         assert!(c.len() >= 15, "{} crossings", c.len());
         let measured = frequency_from_crossings(&c);
-        let err = (measured - w).abs() / w;
-        println!("(a) i = {current}: w = {measured} rad/s, closed form {w}, rel. error {err:.2e}");
-        assert!(err < 0.005, "w = {measured}, closed form {w}");
+        let f_err = (measured - w).abs() / w;
+        let rel = err / amplitude;
+        println!(
+            "(a) i = {current}: w = {measured} rad/s from the crossings, closed form {w}, rel. error {f_err:.2e}; \
+             spring torque against the closed form over 0.5 s: {rel:.2e} of its amplitude"
+        );
+        // The step is exact (matrix exponential): what is left is rounding
+        // over 5000 steps, measured 5.0e-12 and 2.4e-11 of the amplitude
+        // (allowed 5e-11), and the crossings' linear interpolation of the
+        // frequency, measured 8.1e-10 (allowed 2e-9).
+        assert!(
+            rel < 5e-11,
+            "spring torque off the closed form by {rel:.2e} of its amplitude"
+        );
+        assert!(f_err < 2e-9, "w = {measured}, closed form {w}");
     }
 }
 

@@ -164,34 +164,75 @@ def test_a_stiff_load_spring_cosimulates_to_its_static_deflection():
     assert abs(r["plant.position"][-1] - (HYD["x0"] + F / K)) < 2e-5
 
 
+def linear_step(kind, c, figures, t_end):
+    """Unit-step response of the sampled linear loop (python-control, the
+    model written out above) with the FMU's gains, at the steps of H."""
+    plant, velocity, k_fb = hydraulic_models() if kind == "hydraulic" else electric_models()
+    closed = control.feedback(sampled_loop(plant, velocity, k_fb, c, figures, H), 1)
+    t = np.arange(int(round(t_end / H)) + 1) * H
+    _, y = control.step_response(closed, t)
+    return t, np.ravel(y)
+
+
+# Largest deviation of the co-simulated step from the linear loop's, as a
+# fraction of the step (compensated, uncompensated), as printed: E2
+# 7.81e-3 / 2.31e-2 (the valve's square-root flow and the chambers'
+# volumes are not linear), allowed 1.5 times that; E3 4.6e-12 / 5.4e-12
+# (the electric plant is linear: rounding only), allowed 5e-11.
+DEVIATION = {"hydraulic": (0.012, 0.035), "electric": (5e-11, 5e-11)}
+
+
+def check_against_the_linear_loops(label, kind, t, y_cmp, y_unc, amplitude, fig_cmp, fig_unc):
+    """The co-simulated steps against the linear loops' (python-control):
+    the compensated settling time to the sample, the FMU's own
+    predicted_settling_time to within a sample of it, both responses close
+    to their linear ones; and the uncompensated linear loop, run until it
+    settles, at least 5 times slower than the compensated one."""
+    m_cmp = step_metrics(t, y_cmp, 0.0, amplitude)["settling_time"]
+    m_unc = step_metrics(t, y_unc, 0.0, amplitude)["settling_time"]
+    t_lin, lin_cmp = linear_step(kind, 1.0, fig_cmp, t[-1])
+    _, lin_unc = linear_step(kind, 0.0, fig_unc, t[-1])
+    assert len(t_lin) == len(t) and np.allclose(t_lin, t, atol=1e-9)
+    s_cmp = step_metrics(t_lin, lin_cmp, 0.0, 1.0)["settling_time"]
+    t_long, long_unc = linear_step(kind, 0.0, fig_unc, 5.0)
+    s_unc = step_metrics(t_long, long_unc, 0.0, 1.0)["settling_time"]
+    dev_cmp = np.max(np.abs(y_cmp / amplitude - lin_cmp))
+    dev_unc = np.max(np.abs(y_unc / amplitude - lin_unc))
+    predicted = fig_cmp["predicted_settling_time"]
+    print(f"{label}: compensated settling {m_cmp * 1e3:.4f} ms, linear {s_cmp * 1e3:.4f} ms, "
+          f"FMU's prediction {predicted * 1e3:.4f} ms; uncompensated linear {s_unc * 1e3:.1f} ms "
+          f"(co-simulation {m_unc}); deviation from the linear steps {dev_cmp:.2e} / {dev_unc:.2e}")
+    assert np.isfinite(s_cmp) and np.isfinite(s_unc)
+    # The settling times are sample times (step_metrics): the same sample.
+    assert abs(m_cmp - s_cmp) < 0.5 * H
+    assert abs(predicted - s_cmp) < H
+    assert dev_cmp < DEVIATION[kind][0] and dev_unc < DEVIATION[kind][1]
+    assert s_cmp * 5 <= s_unc
+    # Not settled within the run, as its linear model predicts.
+    assert (m_unc > t[-1]) == (s_unc > t[-1])
+
+
 def test_e2_hydraulic_force_step():
     """Seed 000 Fig. 5: 100 N step from rest at mid stroke, 0.3 s, 0.1 ms."""
-    t, f_unc, _ = force_step("hydraulic", str(DIST), 100.0, {"compensation_gain": 0.0})
-    _, f_cmp, _ = force_step("hydraulic", str(DIST), 100.0, {"compensation_gain": 1.0})
+    t, f_unc, fig_unc = force_step("hydraulic", str(DIST), 100.0, {"compensation_gain": 0.0})
+    _, f_cmp, fig_cmp = force_step("hydraulic", str(DIST), 100.0, {"compensation_gain": 1.0})
     i_peak = int(np.argmax(f_unc[t < 0.05]))
     drop = f_unc[i_peak] - f_unc[i_peak:].min()
-    m_unc = step_metrics(t, f_unc, 0.0, 100.0)
-    m_cmp = step_metrics(t, f_cmp, 0.0, 100.0)
-    print(f"E2: uncompensated peak {f_unc[i_peak]:.1f} N at {t[i_peak] * 1e3:.1f} ms, drop {drop:.1f} N, "
-          f"settling {m_unc['settling_time']}; compensated settling {m_cmp['settling_time'] * 1e3:.1f} ms")
+    print(f"E2: uncompensated peak {f_unc[i_peak]:.1f} N at {t[i_peak] * 1e3:.1f} ms, drop {drop:.1f} N")
     assert drop >= 20.0
-    settled_fast = m_cmp["settling_time"] <= 0.1 and m_unc["settling_time"] > 0.3
-    assert m_cmp["settling_time"] * 5 <= m_unc["settling_time"] or settled_fast
+    check_against_the_linear_loops("E2", "hydraulic", t, f_cmp, f_unc, 100.0, fig_cmp, fig_unc)
 
 
 def test_e3_electric_torque_step():
     """Seed 000 Fig. 6: 10 N.m step, J_l = 1, B_l = 1."""
-    t, tq_unc, _ = force_step("electric", str(DIST), 10.0, {"compensation_gain": 0.0})
-    _, tq_cmp, _ = force_step("electric", str(DIST), 10.0, {"compensation_gain": 1.0})
+    t, tq_unc, fig_unc = force_step("electric", str(DIST), 10.0, {"compensation_gain": 0.0})
+    _, tq_cmp, fig_cmp = force_step("electric", str(DIST), 10.0, {"compensation_gain": 1.0})
     i_peak = int(np.argmax(tq_unc[t < 0.05]))
     drop = tq_unc[i_peak] - tq_unc[i_peak:].min()
-    m_unc = step_metrics(t, tq_unc, 0.0, 10.0)
-    m_cmp = step_metrics(t, tq_cmp, 0.0, 10.0)
-    print(f"E3: uncompensated peak {tq_unc[i_peak]:.2f} N.m, drop {drop:.2f} N.m ({drop / 10:.0%} of the step), "
-          f"settling {m_unc['settling_time']}; compensated settling {m_cmp['settling_time'] * 1e3:.1f} ms")
+    print(f"E3: uncompensated peak {tq_unc[i_peak]:.2f} N.m, drop {drop:.2f} N.m ({drop / 10:.0%} of the step)")
     # The same pattern as E2: an early peak, a drop as the load starts to move, and a much faster compensated loop.
     assert drop >= 0.15 * 10.0
-    assert m_cmp["settling_time"] * 5 <= m_unc["settling_time"]
+    check_against_the_linear_loops("E3", "electric", t, tq_cmp, tq_unc, 10.0, fig_cmp, fig_unc)
 
 
 def open_loop_poles(c):

@@ -3,12 +3,9 @@
 
 use std::str::FromStr;
 
+use actuator_fmus::each_fmu;
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind};
-use actuator_fmus::models::{
-    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicCylinder,
-    HydraulicForceController, HydraulicPowerUnit, LoadMass, ReferenceSignal,
-    SeaImpedanceController, SeaPlant,
-};
+use actuator_fmus::models::{HydraulicActuator, HydraulicForceController};
 use actuator_fmus_tools::packaging::all_fmus;
 use fmi::fmi2::schema::Fmi2ModelDescription;
 use fmi2_export::model_description::{guid, model_description_xml};
@@ -95,21 +92,8 @@ fn check_model<M: FmuModel>() {
 
 #[test]
 fn every_model_description_is_consistent() {
-    check_model::<HydraulicActuator>();
-    check_model::<ElectricActuator>();
-    check_model::<HydraulicForceController>();
-    check_model::<ElectricTorqueController>();
-    check_model::<SeaPlant>();
-    check_model::<SeaImpedanceController>();
-    check_model::<ReferenceSignal>();
-    check_model::<HydraulicCylinder>();
-    check_model::<LoadMass>();
-    check_model::<HydraulicPowerUnit>();
-    assert_eq!(
-        all_fmus().len(),
-        10,
-        "a new FMU needs a check_model line here"
-    );
+    // The registry (models::for_each_fmu) is the one list of FMUs.
+    each_fmu!(check_model);
 }
 
 #[test]

@@ -9,6 +9,7 @@ use std::process::Output;
 
 use common::dist;
 
+use actuator_fmus::analysis::step::step_response;
 use actuator_fmus::control::sea_gains::critically_damped_gains;
 use actuator_fmus::control::sea_loop::{LoopDynamics, SeaLoop};
 use actuator_fmus::physics::sea;
@@ -70,13 +71,14 @@ const AMPLITUDE: f64 = 0.1;
 
 /// Time after the step of the last sample outside the 2 % band.
 fn settling_time(t: &[f64], y: &[f64], y_final: f64) -> f64 {
+    let t0 = t[0];
     let last_out = t
         .iter()
         .zip(y)
         .filter(|(_, v)| (*v - y_final).abs() > 0.02 * y_final.abs())
         .map(|(t, _)| *t)
-        .fold(STEP_TIME, f64::max);
-    last_out - STEP_TIME
+        .fold(t0, f64::max);
+    last_out - t0
 }
 
 #[test]
@@ -101,9 +103,34 @@ fn the_step_settles_at_the_steady_state_of_the_linear_sea_model() {
         (last - steady).abs() < 1e-5 * AMPLITUDE,
         "final {last} vs {steady}"
     );
-    let settle = settling_time(&t, &q, steady);
-    println!("2 % settling {settle:.4} s after the step, final {last}");
-    assert!(settle > 0.01 && settle < 0.3, "settling time {settle}");
+    let k = t.iter().position(|&x| x >= STEP_TIME).unwrap();
+    let after: Vec<f64> = t[k..].iter().map(|x| x - STEP_TIME).collect();
+    let settle = settling_time(&after, &q[k..], steady);
+    let linear = step_response(
+        &lp.closed_loop_without_delays(),
+        after[after.len() - 1],
+        1e-4,
+    )
+    .unwrap();
+    let lin = settling_time(&linear.t, &linear.y, 1.0);
+    let dev = q[k..]
+        .iter()
+        .zip(&linear.y)
+        .map(|(q, y)| (q / AMPLITUDE - y).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "2 % settling {settle:.4} s after the step, delay-free linear S(14) {lin:.4} s; \
+         largest deviation from its step {:.2} % of the step; final {last}",
+        dev * 100.0
+    );
+    // Measured 0.1016 s against 0.1039 s (the FMUs' three 0.5 ms delays
+    // and 0.1 ms sampling, which the delay-free model leaves out, speed it
+    // by 2.2 %), and a deviation of 2.83 % of the step: allowed 4 % and 4 %.
+    assert!(
+        (settle - lin).abs() < 0.04 * lin,
+        "settling time {settle} s, linear model {lin} s"
+    );
+    assert!(dev < 0.04, "deviation from the linear step {dev}");
     assert!(q.iter().all(|v| v.is_finite()));
 }
 
