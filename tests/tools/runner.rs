@@ -123,14 +123,19 @@ fn the_step_settles_at_the_steady_state_of_the_linear_sea_model() {
          largest deviation from its step {:.2} % of the step; final {last}",
         dev * 100.0
     );
-    // Measured 0.1016 s against 0.1039 s (the FMUs' three 0.5 ms delays
-    // and 0.1 ms sampling, which the delay-free model leaves out, speed it
-    // by 2.2 %), and a deviation of 2.83 % of the step: allowed 4 % and 4 %.
+    // Measured 0.1016 s against 0.1039 s: the FMUs' three 0.5 ms delays
+    // and 0.1 ms sampling, which the delay-free model leaves out, make the
+    // loop 2.2 % faster; allowed 1 % to 3.5 % faster. The deviation from
+    // the linear step, measured 2.83 % of the step, is allowed 3.5 %.
+    // (A 10 % larger damping gain B_q in the controller settles in
+    // 0.1064 s, 2.4 % slower than the model, and fails.)
+    let faster = (lin - settle) / lin;
     assert!(
-        (settle - lin).abs() < 0.04 * lin,
-        "settling time {settle} s, linear model {lin} s"
+        (0.01..0.035).contains(&faster),
+        "settling time {settle} s, linear model {lin} s: {:.2} % faster",
+        faster * 100.0
     );
-    assert!(dev < 0.04, "deviation from the linear step {dev}");
+    assert!(dev < 0.035, "deviation from the linear step {dev}");
     assert!(q.iter().all(|v| v.is_finite()));
 }
 
