@@ -17,6 +17,8 @@ use serde_json::Value;
 use common::{command, dist, ok};
 
 type Attrs = HashMap<String, String>;
+/// An enumeration item: name, value, description.
+type ItemAttrs = (String, i64, Option<String>);
 
 fn attrs(e: &BytesStart) -> Attrs {
     e.attributes()
@@ -150,7 +152,7 @@ fn check_fmu(report: &Value, fmu: &[u8]) {
 
     // Unit definitions and simple types, for what a variable inherits.
     let mut display_units: HashMap<String, Vec<Value>> = HashMap::new();
-    let mut types: HashMap<String, (&Attrs, Vec<(String, i64, Option<String>)>)> = HashMap::new();
+    let mut types: HashMap<String, (&Attrs, Vec<ItemAttrs>)> = HashMap::new();
     for (i, (p, a)) in els.iter().enumerate() {
         let parent = |k: usize| {
             &els[..i]
