@@ -15,11 +15,13 @@
 //! * `output`, `csv_text`: the CSV, written atomically and without a
 //!   String per value; `interrupt`: cleaning up on SIGINT/SIGTERM
 //! * `units`: values given in a unit the variable declares (`160 bar`)
+//! * `info`: `actuator-fmus info`, what an .fmu or .ssp holds
 
 mod args;
 mod csv_text;
 pub mod designs;
 mod fmu_log;
+pub mod info;
 pub mod inputs;
 mod interrupt;
 mod master;
