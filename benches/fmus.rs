@@ -55,6 +55,11 @@ fn bench_do_step<M: FmuModel>(c: &mut Criterion, amplitude: f64) {
     for h in [1e-4, 1e-3] {
         c.bench_function(&format!("{} doStep {} ms", M::NAME, h * 1e3), |b| {
             let mut inst = Instance::<M>::in_process("bench");
+            // A sampled controller steps only at the period it is designed for.
+            if let Some(p) = M::variables().iter().find(|v| v.name == "sample_period") {
+                inst.set(BaseType::Real, &[p.value_reference], |_| Value::Real(h))
+                    .unwrap();
+            }
             inst.enter_initialization_mode().unwrap();
             inst.exit_initialization_mode().unwrap();
             let mut t = 0.0;

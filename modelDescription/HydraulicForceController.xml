@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicForceController" guid="{060bf652-4b40-5399-aa62-e177da5e7a5d}" description="Force PID with load motion compensation for a valve-controlled cylinder, auto-tuned (seed 000, H(10))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicForceController" guid="{fc9660ac-b012-5e16-bf06-d845d3e8aa1a}" description="Force PID with load motion compensation for a valve-controlled cylinder, auto-tuned (seed 000, H(10))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicForceController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -216,7 +216,7 @@
     <ScalarVariable name="derivative_filter_time" valueReference="305" description="Time constant T_f of the derivative filter when auto_tune is off" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Time" unit="s" start="0" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="sample_period" valueReference="306" description="Controller period the gains are tuned for; use the master's communication step" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sample_period" valueReference="306" description="Controller period the gains are tuned for; a doStep of any other size is refused (fmi2Error), so set it to the master's communication step" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Time" unit="s" displayUnit="ms" start="1e-4" min="1e-6" max="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="proportional_gain_used" valueReference="400" description="K_p in use" causality="calculatedParameter" variability="fixed" initial="calculated">

@@ -52,6 +52,8 @@ def studies(dist: Path, nx: int, ny: int):
                         "overshoot=overshoot(plant.force,reference.signal)"],
             "show": ("settling_time", 1e3, "settling time [ms] (hatched: not settled in 0.3 s)", None),
             "grey": "grey: auto-tuning finds no PID (over-compensation)",
+            # The plant's mass varies under a controller whose model keeps 50 kg.
+            "model_error": True,
         },
         {
             "name": "sea",
@@ -74,6 +76,8 @@ def run_sweep(runner: str, s: dict, out: Path) -> dict:
         cmd += ["--vary", f"{var}={lo}:{hi}:{n}"]
     for m in s["metrics"]:
         cmd += ["--metric", m]
+    if s.get("model_error"):
+        cmd += ["--model-error"]
     cmd += ["--out", str(csv_path)]
     t0 = time.perf_counter()
     r = subprocess.run(cmd, capture_output=True, text=True, check=True)

@@ -8,6 +8,14 @@ use super::pid::{Pid, PidGains};
 use super::pid_tuning::{tune_sampled, Criterion, Tuning};
 use crate::analysis::sampled::SampledPlant;
 
+/// The relative difference between a doStep's size and `sample_period`
+/// that counts as the same period (a master's k h rounding).
+pub const PERIOD_TOLERANCE: f64 = 1e-9;
+
+/// The parameter a sampled controller's gains are designed for; a master
+/// must step the controller at exactly this period.
+pub const SAMPLE_PERIOD: &str = "sample_period";
+
 /// The last tuning and the plant it was for. A master that sets inputs in
 /// Initialization Mode makes the FMU initialise again (FMI 2.0 section
 /// 4.2.4); the plant, from the parameters only, is then the same and the
@@ -78,6 +86,22 @@ impl TunedPid {
         }
         self.pid = Pid::new(self.gains, limits);
         Ok(())
+    }
+
+    /// The step `h` a master asks for, if the gains were tuned for it:
+    /// they were designed for `sample_period`, and at another period the
+    /// sampled loop is another loop, with other margins or none, so a step
+    /// of another size is refused rather than run.
+    pub fn check_step(&self, h: f64) -> Result<(), String> {
+        let period = self.sample_period;
+        if (h - period).abs() <= PERIOD_TOLERANCE * period {
+            return Ok(());
+        }
+        Err(format!(
+            "communicationStepSize {h} s differs from sample_period {period} s, the period \
+             the controller is designed for: set sample_period to the master's step ({h} s) \
+             before initialisation"
+        ))
     }
 
     /// One controller sample: error e, compensation feedforward, step h.

@@ -152,6 +152,7 @@ impl FmuModel for ElectricTorqueController {
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
+        self.c.check_step(step).map_err(ModelError::new)?;
         self.time = time;
         self.out = self.command(step);
         Ok(())

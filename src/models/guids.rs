@@ -3,10 +3,10 @@
 //! (`actuator-fmus model-description --check` fails when it is stale).
 
 pub const ELECTRIC_ACTUATOR: &str = "{066be560-de5d-5ca0-9741-91597decd5e3}";
-pub const ELECTRIC_TORQUE_CONTROLLER: &str = "{16560c80-7eaf-566a-beff-351961ccff73}";
+pub const ELECTRIC_TORQUE_CONTROLLER: &str = "{4216dd18-cdb4-5d03-a006-b692b8cd964e}";
 pub const HYDRAULIC_ACTUATOR: &str = "{26c8d16f-7053-5e68-b73d-ad122fb5d827}";
 pub const HYDRAULIC_CYLINDER: &str = "{abfb47ba-0204-5185-9068-1795e3d4c542}";
-pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{060bf652-4b40-5399-aa62-e177da5e7a5d}";
+pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{fc9660ac-b012-5e16-bf06-d845d3e8aa1a}";
 pub const HYDRAULIC_POWER_UNIT: &str = "{ebc89d13-fade-59e8-b43e-437d8a44b4ad}";
 pub const LOAD_MASS: &str = "{36d643bc-3cc8-58e7-97d3-842f2d3941e9}";
 pub const REFERENCE_SIGNAL: &str = "{edf25aa4-1440-589a-a25e-1fde335da4c2}";

@@ -141,6 +141,7 @@ impl FmuModel for HydraulicForceController {
     }
 
     fn do_step(&mut self, _time: f64, step: f64) -> Result<(), ModelError> {
+        self.c.check_step(step).map_err(ModelError::new)?;
         self.out = self.command(step);
         Ok(())
     }

@@ -42,7 +42,7 @@ macro_rules! tuned_pid_variables {
                 .parameter(1e-4)
                 .display("ms")
                 .range(1e-6, 0.1)
-                .describe("Controller period the gains are tuned for; use the master's communication step"),
+                .describe("Controller period the gains are tuned for; a doStep of any other size is refused (fmi2Error), so set it to the master's communication step"),
             $crate::real_out!($m, "proportional_gain_used", 400, $kp, |m: &$m| m.$($t).+ .gains.kp)
                 .calculated()
                 .searched()

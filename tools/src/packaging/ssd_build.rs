@@ -17,6 +17,11 @@
 //!   to their start values only.
 //! * The step is an `osp:FixedStepAlgorithm` annotation of the default
 //!   experiment, where libcosim reads it (our runner reads it too).
+//! * Each component's ParameterSet carries the system's name, and binds
+//!   only values that differ from the FMU's start value (some loaders
+//!   apply parameter sets by name, one at a time).
+//! * Controllers' copies of plant parameters are listed in an
+//!   [`x::COPIES_ANNOTATION`] annotation of the root (see there).
 //! * Connectors are the outputs and the connected inputs: fmpy's
 //!   `simulate_ssp` wires an unconnected input connector to the previous
 //!   connector's source (its connection lookup keeps the last match), so a
@@ -44,7 +49,16 @@ impl SystemSpec {
         let components = self
             .components
             .iter()
-            .map(|c| component_xml(c, &units, &connected, &mut used_units, &mut used_enums))
+            .map(|c| {
+                component_xml(
+                    self.name,
+                    c,
+                    &units,
+                    &connected,
+                    &mut used_units,
+                    &mut used_enums,
+                )
+            })
             .collect();
         let connections = self
             .connections
@@ -59,6 +73,7 @@ impl SystemSpec {
                 }
             })
             .collect();
+        let ties = self.ties()?;
         let ssd = x::Ssd {
             ns_ssc: x::NS_SSC,
             ns_ssd: x::NS_SSD,
@@ -96,6 +111,18 @@ impl SystemSpec {
                     },
                 },
             },
+            annotations: (!ties.is_empty()).then(|| x::SystemAnnotations {
+                annotation: x::CopiesAnnotation {
+                    kind: x::COPIES_ANNOTATION,
+                    tie: ties
+                        .into_iter()
+                        .map(|t| x::Tie {
+                            parameter: t.parameter,
+                            copy: t.copy,
+                        })
+                        .collect(),
+                },
+            }),
         };
         Ok(x::to_xml(&ssd))
     }
@@ -137,6 +164,7 @@ fn split(path: &str) -> (&str, &str) {
 }
 
 fn component_xml(
+    system: &str,
     c: &ComponentSpec,
     units: &HashMap<String, Option<&'static Unit>>,
     connected: &HashSet<&str>,
@@ -196,7 +224,7 @@ fn component_xml(
         kind: "application/x-fmu-sharedlibrary",
         source: format!("resources/{}.fmu", c.fmu),
         connectors: x::Connectors { connector },
-        parameter_bindings: (!c.parameters.is_empty()).then(|| parameter_bindings(c)),
+        parameter_bindings: (!c.parameters.is_empty()).then(|| parameter_bindings(system, c)),
     }
 }
 
@@ -251,7 +279,10 @@ fn parameter_xml(
     p
 }
 
-fn parameter_bindings(c: &ComponentSpec) -> x::ParameterBindings {
+/// The component's bindings as a parameter set named after the system:
+/// one name for the whole system, as loaders that apply sets by name
+/// expect (they then apply every component's part of it).
+fn parameter_bindings(system: &str, c: &ComponentSpec) -> x::ParameterBindings {
     let mut units = BTreeMap::new();
     let parameter = c
         .parameters
@@ -263,7 +294,7 @@ fn parameter_bindings(c: &ComponentSpec) -> x::ParameterBindings {
             values: x::ParameterValues {
                 set: x::ParameterSet {
                     version: "1.0",
-                    name: c.name.into(),
+                    name: system.into(),
                     parameters: x::Parameters { parameter },
                     units: units_xml(units.values().copied()),
                 },

@@ -17,6 +17,14 @@ pub const NS_OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
 /// (`<FixedStepMaster stepSize=...>`); still read by the runner.
 pub const MASTER_ANNOTATION: &str = "actuator_fmus.FixedStepMaster";
 
+/// Our annotation of the system's tied parameters: each
+/// `<Tie parameter="plant.x" copy="ctrl.x"/>` says that the controller's
+/// `x` is its model of the plant's `x`. SSP 1.0 would connect both to a
+/// system-level parameter connector, which neither fmpy's simulate_ssp nor
+/// libcosim's loader reads; an annotation of a type they do not know
+/// leaves the file loading in both, with the values bound as before.
+pub const COPIES_ANNOTATION: &str = "actuator_fmus.ParameterCopies";
+
 /// Where the archive carries the system's parameter values as one SSV
 /// parameter set (names component.variable), for masters that take a
 /// parameter set rather than the inline bindings (fmpy's simulate_ssp).
@@ -47,6 +55,30 @@ pub struct Ssd {
     pub units: Option<Units>,
     #[serde(rename = "ssd:DefaultExperiment")]
     pub default_experiment: DefaultExperiment,
+    #[serde(rename = "ssd:Annotations", skip_serializing_if = "Option::is_none")]
+    pub annotations: Option<SystemAnnotations>,
+}
+
+#[derive(Serialize)]
+pub struct SystemAnnotations {
+    #[serde(rename = "ssc:Annotation")]
+    pub annotation: CopiesAnnotation,
+}
+
+#[derive(Serialize)]
+pub struct CopiesAnnotation {
+    #[serde(rename = "@type")]
+    pub kind: &'static str,
+    #[serde(rename = "Tie")]
+    pub tie: Vec<Tie>,
+}
+
+#[derive(Serialize)]
+pub struct Tie {
+    #[serde(rename = "@parameter")]
+    pub parameter: String,
+    #[serde(rename = "@copy")]
+    pub copy: String,
 }
 
 #[derive(Serialize)]

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-pub use super::ssd_schema::{MASTER_ANNOTATION, OSP_ANNOTATION, SSV_PATH};
+pub use super::ssd_schema::{COPIES_ANNOTATION, MASTER_ANNOTATION, OSP_ANNOTATION, SSV_PATH};
 use actuator_fmus::fmi2::{Causality, Enumeration, FmuModel, Kind};
 use actuator_fmus::units::Unit;
 
@@ -51,6 +51,8 @@ pub struct Port {
     pub name: &'static str,
     pub causality: Causality,
     pub ty: PortType,
+    /// The declared start value, if any.
+    pub start: Option<ParameterValue>,
 }
 
 /// The variables of model `M`.
@@ -60,6 +62,16 @@ pub fn ports<M: FmuModel>() -> Vec<Port> {
         .map(|v| Port {
             name: v.name,
             causality: v.causality,
+            start: match v.kind {
+                Kind::Real { start, .. } => start.map(ParameterValue::Real),
+                Kind::Integer {
+                    start: Some(s),
+                    enumeration: Some(e),
+                    ..
+                } => e.item(s).map(ParameterValue::Enumeration),
+                Kind::Integer { start, .. } => start.map(ParameterValue::Integer),
+                Kind::Boolean { start, .. } => start.map(ParameterValue::Boolean),
+            },
             ty: match v.kind {
                 Kind::Real { .. } => PortType::Real(v.unit()),
                 Kind::Integer {
@@ -90,6 +102,19 @@ pub struct SystemSpec {
     pub connections: Vec<(&'static str, &'static str)>,
     pub stop_time: f64,
     pub step_size: f64,
+    /// (controller, plant components): the controller's parameters that
+    /// have a plant parameter's (or unconnected input's) name copy it.
+    pub models: Vec<(&'static str, Vec<&'static str>)>,
+    /// Copies under another name: (plant "component.variable", copy).
+    pub renamed_copies: Vec<(&'static str, &'static str)>,
+}
+
+/// A controller parameter that copies a plant's: "component.variable" of
+/// the plant's value and of the copy, which should be equal.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Tie {
+    pub parameter: String,
+    pub copy: String,
 }
 
 impl SystemSpec {
@@ -101,7 +126,104 @@ impl SystemSpec {
             connections: Vec::new(),
             stop_time: 1.0,
             step_size: 1e-4,
+            models: Vec::new(),
+            renamed_copies: Vec::new(),
         }
+    }
+
+    /// Component `controller` carries a model of `plants`: each of its
+    /// parameters named as a plant parameter (or unconnected input) of the
+    /// same type and unit is a copy of it, tied in the system file.
+    pub fn copies_of(mut self, controller: &'static str, plants: &[&'static str]) -> Self {
+        self.models.push((controller, plants.to_vec()));
+        self
+    }
+
+    /// `copy` (component.variable) copies `parameter` under another name.
+    pub fn renamed_copy(mut self, parameter: &'static str, copy: &'static str) -> Self {
+        self.renamed_copies.push((parameter, copy));
+        self
+    }
+
+    /// Every tied pair: the same-named copies of [`Self::copies_of`], then
+    /// the renamed ones, each copy tied to one plant variable.
+    pub fn ties(&self) -> Result<Vec<Tie>> {
+        let connected: std::collections::HashSet<&str> =
+            self.connections.iter().map(|(_, to)| *to).collect();
+        // A plant variable a copy can follow: a parameter, or an input
+        // no connection drives (HydraulicActuator's supply_pressure).
+        let plant_value = |c: &ComponentSpec, p: &Port| match p.causality {
+            Causality::Parameter => true,
+            Causality::Input => !connected.contains(format!("{}.{}", c.name, p.name).as_str()),
+            _ => false,
+        };
+        let mut ties = Vec::new();
+        for (ctrl, plants) in &self.models {
+            let Some(c) = self.components.iter().find(|c| c.name == *ctrl) else {
+                bail!("{}: copies_of: no component {ctrl:?}", self.name);
+            };
+            for p in c
+                .ports
+                .iter()
+                .filter(|p| p.causality == Causality::Parameter)
+            {
+                for plant in plants {
+                    let Some(q) = self.components.iter().find(|c| c.name == *plant) else {
+                        bail!("{}: copies_of: no component {plant:?}", self.name);
+                    };
+                    let Some(source) = q.ports.iter().find(|s| s.name == p.name) else {
+                        continue;
+                    };
+                    if plant_value(q, source) && describe(&source.ty) == describe(&p.ty) {
+                        ties.push(Tie {
+                            parameter: format!("{plant}.{}", p.name),
+                            copy: format!("{ctrl}.{}", p.name),
+                        });
+                    }
+                }
+            }
+        }
+        for (parameter, copy) in &self.renamed_copies {
+            let (qc, q) = self.port(parameter)?;
+            let (_, p) = self.port(copy)?;
+            if !plant_value(qc, q) || p.causality != Causality::Parameter {
+                bail!("{}: {copy} cannot copy {parameter}: a copy is a parameter, its original a parameter or unconnected input", self.name);
+            }
+            if describe(&q.ty) != describe(&p.ty) {
+                bail!(
+                    "{}: {copy} ({}) cannot copy {parameter} ({})",
+                    self.name,
+                    describe(&p.ty),
+                    describe(&q.ty)
+                );
+            }
+            ties.push(Tie {
+                parameter: parameter.to_string(),
+                copy: copy.to_string(),
+            });
+        }
+        let mut seen = std::collections::HashSet::new();
+        for t in &ties {
+            if !seen.insert(&t.copy) {
+                bail!(
+                    "{}: {} copies more than one plant variable",
+                    self.name,
+                    t.copy
+                );
+            }
+        }
+        Ok(ties)
+    }
+
+    /// The value `path` (component.variable) has in this system: its
+    /// binding, else the FMU's start value.
+    fn value_of(&self, path: &str) -> Result<Option<ParameterValue>> {
+        let (c, p) = self.port(path)?;
+        Ok(c.parameters
+            .iter()
+            .find(|(n, _)| *n == p.name)
+            .map(|(_, v)| *v)
+            .or(p.start))
     }
 
     pub fn experiment(mut self, stop_time: f64, step_size: f64) -> Self {
@@ -163,9 +285,12 @@ impl SystemSpec {
                     c.name
                 );
             }
-            for (name, value) in &c.parameters {
+            for (i, (name, value)) in c.parameters.iter().enumerate() {
                 check_parameter(c, name, value)
                     .with_context(|| format!("{}: parameter {}.{name}", self.name, c.name))?;
+                if c.parameters[..i].iter().any(|(n, _)| n == name) {
+                    bail!("{}: parameter {}.{name} is bound twice", self.name, c.name);
+                }
             }
         }
         if !(self.stop_time > 0.0 && self.step_size > 0.0 && self.step_size <= self.stop_time) {
@@ -209,6 +334,17 @@ impl SystemSpec {
             }
         }
         self.connector_units()?;
+        for t in self.ties()? {
+            let (a, b) = (self.value_of(&t.parameter)?, self.value_of(&t.copy)?);
+            if a != b {
+                bail!(
+                    "{}: {} = {b:?} but the plant's {} = {a:?}: a tied copy must equal its original",
+                    self.name,
+                    t.copy,
+                    t.parameter
+                );
+            }
+        }
         Ok(())
     }
 
@@ -276,6 +412,11 @@ fn check_parameter(c: &ComponentSpec, name: &str, value: &ParameterValue) -> Res
     };
     if !ok {
         bail!("{value:?} does not fit {}", describe(&p.ty));
+    }
+    // Some SSP loaders apply parameter sets one at a time, by name: a
+    // binding that repeats the start value only adds a way to go wrong.
+    if p.start == Some(*value) {
+        bail!("{value:?} is the FMU's start value: leave the binding out");
     }
     Ok(())
 }

@@ -1,9 +1,12 @@
 //! The closed loops shipped as SSP files, one description each.
 //!
 //! Adding a loop is a few lines: components (FMU type, instance name,
-//! parameter values) in Gauss–Seidel order, then connections output ->
-//! input. Add it to [`all_systems`]; `package` checks it against the FMUs'
-//! declarations and writes `dist/<Name>.ssp`.
+//! parameter values that differ from the FMU's start values) in
+//! Gauss–Seidel order, connections output -> input, and which components
+//! a controller carries a model of (`copies_of`: its parameters with a
+//! plant parameter's name are tied to it). Add it to [`all_systems`];
+//! `package` checks it against the FMUs' declarations and writes
+//! `dist/<Name>.ssp`.
 
 use super::ssp::{ParameterValue::*, SystemSpec};
 use actuator_fmus::models::{
@@ -34,38 +37,25 @@ pub fn sea_impedance_loop() -> SystemSpec {
         "SEA under cascaded impedance and torque control (seed 002 Fig. 3), 0.1 rad step at 0.05 s",
     )
     .experiment(0.5, 1e-4)
+    // A step (the default shape) from 0; critically damped gains at
+    // f_n = 14 Hz, GS = 1: the controller's defaults.
     .component::<ReferenceSignal>(
         "reference",
-        &[
-            ("shape", Enumeration("step")),
-            ("amplitude", Real(0.1)),
-            ("offset", Real(0.0)),
-            ("start_time", Real(0.05)),
-        ],
+        &[("amplitude", Real(0.1)), ("start_time", Real(0.05))],
     )
-    .component::<SeaImpedanceController>(
-        "ctrl",
-        &[
-            ("gain_mode", Enumeration("critically_damped")),
-            ("natural_frequency", Real(14.0)),
-            ("gain_scale", Real(1.0)),
-        ],
-    )
+    .component::<SeaImpedanceController>("ctrl", &[])
     .component::<SeaPlant>("plant", &[])
+    .copies_of("ctrl", &["plant"])
     .connect("reference.signal", "ctrl.joint_angle_reference")
     .connect("ctrl.motor_current", "plant.motor_current")
     .connect("plant.joint_angle", "ctrl.joint_angle_measured")
     .connect("plant.spring_torque", "ctrl.spring_torque_measured")
 }
 
-/// A step of `amplitude` at t = 0 from a `ReferenceSignal`.
-fn step_at_zero(amplitude: f64) -> [(&'static str, super::ssp::ParameterValue); 4] {
-    [
-        ("shape", Enumeration("step")),
-        ("amplitude", Real(amplitude)),
-        ("offset", Real(0.0)),
-        ("start_time", Real(0.0)),
-    ]
+/// A step (the default shape, from offset 0) of `amplitude` at t = 0 from
+/// a `ReferenceSignal`.
+fn step_at_zero(amplitude: f64) -> [(&'static str, super::ssp::ParameterValue); 2] {
+    [("amplitude", Real(amplitude)), ("start_time", Real(0.0))]
 }
 
 /// Seed 000 Fig. 5 (E2): a 100 N force step at t = 0 on the HyQ HFE
@@ -78,8 +68,9 @@ pub fn hydraulic_force_loop() -> SystemSpec {
     )
     .experiment(0.3, 1e-4)
     .component::<ReferenceSignal>("reference", &step_at_zero(100.0))
-    .component::<HydraulicForceController>("ctrl", &[("compensation_gain", Real(1.0))])
+    .component::<HydraulicForceController>("ctrl", &[])
     .component::<HydraulicActuator>("plant", &[])
+    .copies_of("ctrl", &["plant"])
     .wired(force_loop_wiring)
 }
 
@@ -105,8 +96,9 @@ pub fn electric_torque_loop() -> SystemSpec {
     )
     .experiment(0.3, 1e-4)
     .component::<ReferenceSignal>("reference", &step_at_zero(10.0))
-    .component::<ElectricTorqueController>("ctrl", &[("compensation_gain", Real(1.0))])
+    .component::<ElectricTorqueController>("ctrl", &[])
     .component::<ElectricActuator>("plant", &[])
+    .copies_of("ctrl", &["plant"])
     .connect("reference.signal", "ctrl.torque_reference")
     .connect("ctrl.voltage", "plant.voltage")
     .connect("plant.torque", "ctrl.torque_measured")
@@ -126,9 +118,13 @@ pub fn cylinder_on_load() -> SystemSpec {
     )
     .experiment(0.3, 1e-4)
     .component::<ReferenceSignal>("reference", &step_at_zero(100.0))
-    .component::<HydraulicForceController>("ctrl", &[("compensation_gain", Real(1.0))])
+    .component::<HydraulicForceController>("ctrl", &[])
     .component::<HydraulicCylinder>("cylinder", &[])
     .component::<LoadMass>("load", &[])
+    .copies_of("ctrl", &["cylinder", "load"])
+    .renamed_copy("load.mass", "ctrl.load_mass")
+    .renamed_copy("load.damping", "ctrl.load_damping")
+    .renamed_copy("load.stiffness", "ctrl.load_stiffness")
     .connect("reference.signal", "ctrl.force_reference")
     .connect("ctrl.valve_command", "cylinder.valve_command")
     .connect("cylinder.piston_force", "ctrl.force_measured")
@@ -155,15 +151,12 @@ pub fn hydraulic_force_loop_on_power_unit() -> SystemSpec {
     )
     .experiment(0.3, 1e-4)
     .component::<ReferenceSignal>("reference", &step_at_zero(100.0))
-    .component::<HydraulicForceController>(
-        "ctrl",
-        &[
-            ("compensation_gain", Real(1.0)),
-            ("supply_pressure", Real(16_166_670.0)),
-        ],
-    )
+    .component::<HydraulicForceController>("ctrl", &[("supply_pressure", Real(16_166_670.0))])
     .component::<HydraulicActuator>("plant", &[])
     .component::<HydraulicPowerUnit>("supply", &[])
+    // plant.supply_pressure is the unit's output here: the controller's
+    // supply_pressure models the unit, not a plant parameter.
+    .copies_of("ctrl", &["plant"])
     .wired(force_loop_wiring)
     .connect("plant.supply_flow", "supply.supply_flow")
     .connect("supply.supply_pressure", "plant.supply_pressure")

@@ -44,6 +44,11 @@ pub struct SimArgs {
     /// or hold (the last row at or before the time).
     #[arg(long, value_enum, default_value_t = Interpolation::Linear)]
     pub interpolation: Interpolation,
+    /// For deliberate model-error studies: a --set or --vary of a plant
+    /// parameter leaves the controllers' copies of it alone, and copies
+    /// that differ from the plant are not warned about.
+    #[arg(long)]
+    pub model_error: bool,
 }
 
 #[derive(clap::Args)]

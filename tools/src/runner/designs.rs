@@ -157,6 +157,43 @@ pub fn latin_hypercube(n: usize, dims: usize, seed: u64) -> Vec<Vec<f64>> {
     points
 }
 
+/// The controllers' copies of the plant parameters among `cols` vary with
+/// them (a column each, with a line saying so); a copy varied without its
+/// plant parameter is warned about. `--model-error` skips both.
+fn tie_copies(sys: &System, text: &str, cols: &mut Vec<Column>) {
+    let mut added = Vec::new();
+    for c in cols.clone() {
+        for (slave, var) in sys.copies_of(c.slave, c.var.vr) {
+            if !cols.iter().any(|k| k.slave == *slave && k.var.vr == var.vr) {
+                let path = sys.path(*slave, var);
+                added.push(path.clone());
+                cols.push(Column {
+                    path,
+                    slave: *slave,
+                    var: var.clone(),
+                });
+            }
+        }
+    }
+    if !added.is_empty() {
+        eprintln!(
+            "--vary {text}: also varies {} (the controller's copy; --model-error varies only what --vary names)",
+            added.join(", ")
+        );
+    }
+    for c in cols.iter() {
+        if let Some((slave, var)) = sys.original_of(c.slave, c.var.vr) {
+            if !cols.iter().any(|k| k.slave == *slave && k.var.vr == var.vr) {
+                eprintln!(
+                    "warning: --vary {text}: the controller's model of {} varies but the plant's value does not \
+                     (name both before '=' to tie them; --model-error silences this for a model-error study)",
+                    sys.path(*slave, var)
+                );
+            }
+        }
+    }
+}
+
 /// The designs asked for by `--vary` (and `--samples`, `--seed`).
 pub fn build(sys: &System, vary: &[String], samples: Option<usize>, seed: u64) -> Result<Designs> {
     if vary.is_empty() {
@@ -183,6 +220,9 @@ pub fn build(sys: &System, vary: &[String], samples: Option<usize>, seed: u64) -
                 slave,
                 var,
             });
+        }
+        if !sys.model_error {
+            tie_copies(sys, text, &mut cols);
         }
         columns.extend(cols.iter().cloned());
         factors.push((text, v, cols));

@@ -38,11 +38,11 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let loading = std::time::Instant::now();
     let mut sys = system::load(&args.file)?;
     let loading = loading.elapsed();
-    for text in &args.sim.set {
-        sys.add_override(text)?;
+    let plan = plan(&sys, &args.sim)?;
+    for note in sys.configure(&args.sim.set, args.sim.model_error, plan.step)? {
+        eprintln!("{note}");
     }
     let probes = probes(&sys, &args.record)?;
-    let plan = plan(&sys, &args.sim)?;
     let inputs = read_inputs(&sys, &args.sim, &plan)?;
     let mut out: Box<dyn Write> = match &args.out {
         Some(path) => Box::new(std::io::BufWriter::new(

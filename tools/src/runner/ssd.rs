@@ -4,7 +4,7 @@
 //! external parameter files, system-level connectors) is refused by name
 //! rather than ignored.
 
-use crate::packaging::ssp::{MASTER_ANNOTATION, OSP_ANNOTATION};
+use crate::packaging::ssp::{COPIES_ANNOTATION, MASTER_ANNOTATION, OSP_ANNOTATION};
 use anyhow::{bail, Context, Result};
 use serde::Deserialize;
 
@@ -49,6 +49,9 @@ pub struct SystemDecl {
     /// From the default experiment's osp:FixedStepAlgorithm baseStepSize
     /// (or the FixedStepMaster annotation of earlier files), if present.
     pub step_size: Option<f64>,
+    /// Tied parameters of our ParameterCopies annotation: (the plant's
+    /// "component.variable", the controller's copy).
+    pub ties: Vec<(String, String)>,
 }
 
 pub fn parse(xml: &str) -> Result<SystemDecl> {
@@ -137,7 +140,16 @@ pub fn parse(xml: &str) -> Result<SystemDecl> {
                 .filter(|a| a.kind == MASTER_ANNOTATION)
                 .find_map(|a| a.master.as_ref()?.step_size)
         });
+    let ties = ssd
+        .annotations
+        .iter()
+        .flat_map(|a| &a.annotation)
+        .filter(|a| a.kind == COPIES_ANNOTATION)
+        .flat_map(|a| &a.tie)
+        .map(|t| (t.parameter.clone(), t.copy.clone()))
+        .collect();
     Ok(SystemDecl {
+        ties,
         name: ssd.name,
         components,
         connections,
@@ -155,6 +167,8 @@ struct Ssd {
     system: System,
     #[serde(rename = "DefaultExperiment")]
     default_experiment: Option<DefaultExperiment>,
+    #[serde(rename = "Annotations")]
+    annotations: Option<Annotations>,
 }
 
 #[derive(Deserialize)]
@@ -341,6 +355,16 @@ struct Annotation {
     master: Option<FixedStepMaster>,
     #[serde(rename = "Algorithm")]
     algorithm: Option<Algorithm>,
+    #[serde(rename = "Tie", default)]
+    tie: Vec<TieAttrs>,
+}
+
+#[derive(Deserialize)]
+struct TieAttrs {
+    #[serde(rename = "@parameter")]
+    parameter: String,
+    #[serde(rename = "@copy")]
+    copy: String,
 }
 
 #[derive(Deserialize)]
@@ -375,11 +399,17 @@ mod tests {
         let names: Vec<_> = s.components.iter().map(|c| c.name.as_str()).collect();
         assert_eq!(names, ["reference", "ctrl", "plant"]);
         assert_eq!(s.components[0].source, "resources/ReferenceSignal.fmu");
-        // Enumerations as the item's Integer value (step = 1).
+        // Only values that differ from the start values are bound.
         assert_eq!(
             s.components[0].parameters[0],
-            ("shape".to_string(), SsvValue::Integer(1))
+            ("amplitude".to_string(), SsvValue::Real(0.1, None))
         );
+        assert!(s.components[1].parameters.is_empty());
+        // The controller's SEA model is tied to the plant's.
+        assert!(s.ties.contains(&(
+            "plant.spring_stiffness".into(),
+            "ctrl.spring_stiffness".into()
+        )));
         assert_eq!(s.components[0].connectors[0].unit.as_deref(), Some("rad"));
         assert_eq!(s.connections.len(), 4);
         assert_eq!(s.stop_time, Some(0.5));

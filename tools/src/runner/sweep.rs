@@ -254,20 +254,19 @@ impl Timing {
 }
 
 /// A loaded system with its parameter overrides and inputs, as every worker
-/// prepares it.
-fn prepare(args: &SweepArgs) -> Result<(System, Option<Inputs>)> {
-    let sys = {
+/// prepares it, and the lines [`System::configure`] has for the user.
+fn prepare(args: &SweepArgs) -> Result<(System, Option<Inputs>, Vec<String>)> {
+    let (sys, notes) = {
         let mut sys = system::load(&args.file)?;
-        for text in &args.sim.set {
-            sys.add_override(text)?;
-        }
-        sys
+        let step = super::plan(&sys, &args.sim)?.step;
+        let notes = sys.configure(&args.sim.set, args.sim.model_error, step)?;
+        (sys, notes)
     };
     let inputs = match &args.sim.input {
         Some(path) => Some(Inputs::read(path, &sys, args.sim.interpolation)?),
         None => None,
     };
-    Ok((sys, inputs))
+    Ok((sys, inputs, notes))
 }
 
 /// The key of what a design gives slave `i` before initialisation.
@@ -644,7 +643,10 @@ fn open_output(out: &Option<PathBuf>) -> Result<Box<dyn Write + Send>> {
 pub fn sweep(args: &SweepArgs) -> Result<()> {
     fmu_log::install();
     let started = Instant::now();
-    let (sys, inputs) = prepare(args)?;
+    let (sys, inputs, notes) = prepare(args)?;
+    for note in notes {
+        eprintln!("{note}");
+    }
     let loading = started.elapsed();
     let plan = Plan {
         progress: false,
@@ -748,7 +750,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
             .map(|_| {
                 s.spawn(|| {
                     let t = Instant::now();
-                    let prepared = prepare(args).and_then(|(sys, inputs)| {
+                    let prepared = prepare(args).and_then(|(sys, inputs, _)| {
                         Worker::new(sys, inputs, &job, &shared, t.elapsed())
                     });
                     match prepared {

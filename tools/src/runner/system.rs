@@ -13,6 +13,7 @@ use super::model_info::{Experiment, VarInfo, VarType};
 use super::slave::{Fmu, Slave};
 use super::ssd;
 use super::values::{self, Value};
+use actuator_fmus::control::tuned_pid::SAMPLE_PERIOD;
 
 /// output (slave, variable) -> input (slave, variable).
 pub struct Link {
@@ -28,8 +29,19 @@ pub struct System {
     /// Start values applied in initialisation mode, in order (later wins).
     pub parameters: Vec<(usize, VarInfo, Value)>,
     pub experiment: Experiment,
+    /// Controllers' copies of plant parameters, from the system file.
+    pub ties: Vec<Tie>,
+    /// `--model-error`: each value set goes only where it is named, and
+    /// copies that differ from the plant are not reported.
+    pub model_error: bool,
     /// A single FMU: variables may be named without the instance prefix.
     single: bool,
+}
+
+/// A controller parameter (`copy`) that models a plant's (`parameter`).
+pub struct Tie {
+    pub parameter: (usize, VarInfo),
+    pub copy: (usize, VarInfo),
 }
 
 pub fn load(path: &Path) -> Result<System> {
@@ -47,6 +59,8 @@ pub fn load(path: &Path) -> Result<System> {
                 links: Vec::new(),
                 parameters: Vec::new(),
                 experiment,
+                ties: Vec::new(),
+                model_error: false,
                 single: true,
             })
         }
@@ -95,6 +109,8 @@ fn load_ssp(path: &Path, bytes: Vec<u8>) -> Result<System> {
             stop: decl.stop_time,
             step: decl.step_size,
         },
+        ties: Vec::new(),
+        model_error: false,
         single: false,
     };
     for (i, c) in decl.components.iter().enumerate() {
@@ -117,6 +133,19 @@ fn load_ssp(path: &Path, bytes: Vec<u8>) -> Result<System> {
             )
         })?;
         system.links.push(link);
+    }
+    for (parameter, copy) in &decl.ties {
+        let end = |path: &str| -> Result<(usize, VarInfo)> {
+            let (i, var) = system
+                .resolve(path)
+                .with_context(|| format!("{shown}: tied parameters {parameter} and {copy}"))?;
+            Ok((i, var.clone()))
+        };
+        let tie = Tie {
+            parameter: end(parameter)?,
+            copy: end(copy)?,
+        };
+        system.ties.push(tie);
     }
     Ok(system)
 }
@@ -263,5 +292,170 @@ impl System {
         let v = self.parse_value(i, &var, value).with_context(context)?;
         self.parameters.push((i, var, v));
         Ok(())
+    }
+}
+
+/// The run's own settings of a loaded system: `--set` values (with the
+/// copies they move), the sampled controllers' period, the copy check.
+impl System {
+    /// Apply `--set` values (see [`System::apply_sets`]), give sampled
+    /// controllers the run's `step` ([`System::adopt_step`]) and check the
+    /// controllers' copies ([`System::copy_mismatches`]): the lines to
+    /// show the user, in order.
+    pub fn configure(
+        &mut self,
+        sets: &[String],
+        model_error: bool,
+        step: f64,
+    ) -> Result<Vec<String>> {
+        self.model_error = model_error;
+        let mut notes = self.apply_sets(sets)?;
+        notes.extend(self.adopt_step(step));
+        if !model_error {
+            let differ = self.copy_mismatches();
+            if !differ.is_empty() {
+                notes.push(format!(
+                    "warning: the controllers' models differ from the plant: {}. \
+                     A --set of the plant's value sets its copies too; --model-error \
+                     silences this for a deliberate model-error study",
+                    differ.join("; ")
+                ));
+            }
+        }
+        Ok(notes)
+    }
+
+    /// Each `--set` after the file's own values. Unless `model_error`, a
+    /// plant parameter's value also goes to every tied copy, with a line
+    /// saying so.
+    pub fn apply_sets(&mut self, sets: &[String]) -> Result<Vec<String>> {
+        let mut notes = Vec::new();
+        for text in sets {
+            self.add_override(text)?;
+            if self.model_error {
+                continue;
+            }
+            let Some(&(i, ref var, value)) = self.parameters.last() else {
+                continue;
+            };
+            let copies: Vec<(usize, VarInfo)> = self.copies_of(i, var.vr).cloned().collect();
+            if copies.is_empty() {
+                continue;
+            }
+            let names: Vec<String> = copies.iter().map(|(j, v)| self.path(*j, v)).collect();
+            self.parameters
+                .extend(copies.into_iter().map(|(j, v)| (j, v, value)));
+            notes.push(format!(
+                "--set {}: also sets {} to {} (the controller's copy; --model-error sets only what --set names)",
+                text.trim(),
+                names.join(", "),
+                value.csv()
+            ));
+        }
+        Ok(notes)
+    }
+
+    /// Give each sampled controller's `sample_period` the run's step when
+    /// neither the file nor a `--set` gives it: such a controller refuses
+    /// a doStep of another size. A line for the user when that changes
+    /// the FMU's default.
+    pub fn adopt_step(&mut self, step: f64) -> Option<String> {
+        let mut changed = Vec::new();
+        for i in 0..self.slaves.len() {
+            let Ok(var) = self.slaves[i].var(SAMPLE_PERIOD) else {
+                continue;
+            };
+            if var.causality != "parameter" || var.ty != VarType::Real {
+                continue;
+            }
+            let var = var.clone();
+            if self.given(i, var.vr).is_some() {
+                continue;
+            }
+            if self.start_value(i, &var) != Some(Value::Real(step)) {
+                changed.push(self.path(i, &var));
+            }
+            self.parameters.push((i, var, Value::Real(step)));
+        }
+        (!changed.is_empty()).then(|| {
+            format!(
+                "{} = {step} s, the run's step (the controllers refuse any other step; \
+                 the system file does not set it)",
+                changed.join(", ")
+            )
+        })
+    }
+
+    /// "ctrl.load_mass = 25 but plant.load_mass = 50" for each tied copy
+    /// whose value differs from its plant parameter's.
+    pub fn copy_mismatches(&self) -> Vec<String> {
+        self.ties
+            .iter()
+            .filter_map(|t| {
+                let value = |(i, var): &(usize, VarInfo)| {
+                    self.given(*i, var.vr).or_else(|| self.start_value(*i, var))
+                };
+                let (a, b) = (value(&t.parameter), value(&t.copy));
+                (a != b).then(|| {
+                    let shown = |v: Option<Value>| v.map(|v| v.csv()).unwrap_or("?".into());
+                    format!(
+                        "{} = {} but {} = {}",
+                        self.path(t.copy.0, &t.copy.1),
+                        shown(b),
+                        self.path(t.parameter.0, &t.parameter.1),
+                        shown(a)
+                    )
+                })
+            })
+            .collect()
+    }
+
+    /// The copies tied to variable `vr` of slave `i`, if it is a plant
+    /// parameter a controller copies.
+    pub fn copies_of(&self, i: usize, vr: u32) -> impl Iterator<Item = &(usize, VarInfo)> {
+        self.ties
+            .iter()
+            .filter(move |t| t.parameter.0 == i && t.parameter.1.vr == vr)
+            .map(|t| &t.copy)
+    }
+
+    /// The plant parameter that variable `vr` of slave `i` copies, if any.
+    pub fn original_of(&self, i: usize, vr: u32) -> Option<&(usize, VarInfo)> {
+        self.ties
+            .iter()
+            .find(|t| t.copy.0 == i && t.copy.1.vr == vr)
+            .map(|t| &t.parameter)
+    }
+
+    /// "component.variable" as the user names it.
+    pub fn path(&self, i: usize, var: &VarInfo) -> String {
+        format!("{}.{}", self.slaves[i].name, var.name)
+    }
+
+    /// The last value the file or a `--set` gives variable `vr` of slave `i`.
+    fn given(&self, i: usize, vr: u32) -> Option<Value> {
+        self.parameters
+            .iter()
+            .rev()
+            .find(|(j, v, _)| *j == i && v.vr == vr)
+            .map(|(_, _, value)| *value)
+    }
+
+    /// The start value the FMU declares for `var`.
+    fn start_value(&self, i: usize, var: &VarInfo) -> Option<Value> {
+        use fmi::fmi2::schema::ScalarVariableElement as E;
+        use fmi::traits::FmiImport;
+        let md = self.slaves[i].fmu.import.model_description();
+        let sv = md
+            .model_variables
+            .variables
+            .iter()
+            .find(|v| v.value_reference == var.vr && v.name == var.name)?;
+        match &sv.elem {
+            E::Real(r) => r.start.map(Value::Real),
+            E::Integer(x) => x.start.map(Value::Integer),
+            E::Boolean(b) => b.start.map(Value::Boolean),
+            _ => None,
+        }
     }
 }
