@@ -3,7 +3,7 @@ than its sample_period returns fmi2Error from fmi2DoStep and logs a message
 naming both periods and the fix; at its own period it steps."""
 
 import pytest
-from fmpy.fmi2 import FMICallException
+from fmpy.fmi1 import FMICallException
 
 CONTROLLERS = ["HydraulicForceController", "ElectricTorqueController"]
 
@@ -23,7 +23,7 @@ def test_a_step_of_another_size_is_refused_with_both_periods(master, name):
     m, s = started(master, name, 1e-4)
     with pytest.raises(FMICallException) as e:
         s.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-3)
-    assert "fmi2Error" in str(e.value) or e.value.status == 3
+    assert e.value.status == 3  # fmi2Error
     logged = " ".join(m.errors())
     assert "communicationStepSize 0.001 s differs from sample_period 0.0001 s" in logged, logged
     assert "set sample_period to the master's step" in logged, logged

@@ -129,6 +129,8 @@ fn mixed_args(ssp: &std::path::Path) -> Vec<&str> {
         "peak(ctrl.motor_current)",
         "--stop",
         "0.3",
+        // The controller's model keeps its inertia (not varied with the plant's).
+        "--model-error",
     ]
 }
 
@@ -268,6 +270,8 @@ fn a_reused_controller_state_is_the_freshly_tuned_one() {
             "0.1".into(),
             "--threads".into(),
             threads.into(),
+            // The controllers' model keeps 50 kg: one tuning per gain.
+            "--model-error".into(),
         ];
         if fresh {
             a.push("--fresh".into());

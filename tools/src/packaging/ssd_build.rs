@@ -114,13 +114,16 @@ impl SystemSpec {
             annotations: (!ties.is_empty()).then(|| x::SystemAnnotations {
                 annotation: x::CopiesAnnotation {
                     kind: x::COPIES_ANNOTATION,
-                    tie: ties
-                        .into_iter()
-                        .map(|t| x::Tie {
-                            parameter: t.parameter,
-                            copy: t.copy,
-                        })
-                        .collect(),
+                    ns: x::NS_COPIES,
+                    copies: x::ParameterCopies {
+                        tie: ties
+                            .into_iter()
+                            .map(|t| x::Tie {
+                                parameter: t.parameter,
+                                copy: t.copy,
+                            })
+                            .collect(),
+                    },
                 },
             }),
         };

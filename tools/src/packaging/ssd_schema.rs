@@ -24,6 +24,9 @@ pub const MASTER_ANNOTATION: &str = "actuator_fmus.FixedStepMaster";
 /// libcosim's loader reads; an annotation of a type they do not know
 /// leaves the file loading in both, with the values bound as before.
 pub const COPIES_ANNOTATION: &str = "actuator_fmus.ParameterCopies";
+/// The namespace of its elements (the SSD schema takes an annotation's
+/// content from other namespaces only).
+pub const NS_COPIES: &str = "urn:actuator-fmus:ssp:parameter-copies";
 
 /// Where the archive carries the system's parameter values as one SSV
 /// parameter set (names component.variable), for masters that take a
@@ -69,7 +72,16 @@ pub struct SystemAnnotations {
 pub struct CopiesAnnotation {
     #[serde(rename = "@type")]
     pub kind: &'static str,
-    #[serde(rename = "Tie")]
+    #[serde(rename = "@xmlns:copies")]
+    pub ns: &'static str,
+    /// One element: the SSD schema allows one child per annotation.
+    #[serde(rename = "copies:ParameterCopies")]
+    pub copies: ParameterCopies,
+}
+
+#[derive(Serialize)]
+pub struct ParameterCopies {
+    #[serde(rename = "copies:Tie")]
     pub tie: Vec<Tie>,
 }
 

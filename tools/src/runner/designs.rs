@@ -104,6 +104,8 @@ pub struct Designs {
     /// Designs per level of the outermost factor (1 for a Latin
     /// hypercube): blocks of this many share the outer values.
     pub block: usize,
+    /// Lines for the user: the copies varied with the plant parameters.
+    pub notes: Vec<String>,
 }
 
 /// `x` as a value of `var` (Real, or an Integer that `x` must equal).
@@ -160,7 +162,7 @@ pub fn latin_hypercube(n: usize, dims: usize, seed: u64) -> Vec<Vec<f64>> {
 /// The controllers' copies of the plant parameters among `cols` vary with
 /// them (a column each, with a line saying so); a copy varied without its
 /// plant parameter is warned about. `--model-error` skips both.
-fn tie_copies(sys: &System, text: &str, cols: &mut Vec<Column>) {
+fn tie_copies(sys: &System, text: &str, cols: &mut Vec<Column>, notes: &mut Vec<String>) {
     let mut added = Vec::new();
     for c in cols.clone() {
         for (slave, var) in sys.copies_of(c.slave, c.var.vr) {
@@ -176,19 +178,19 @@ fn tie_copies(sys: &System, text: &str, cols: &mut Vec<Column>) {
         }
     }
     if !added.is_empty() {
-        eprintln!(
+        notes.push(format!(
             "--vary {text}: also varies {} (the controller's copy; --model-error varies only what --vary names)",
             added.join(", ")
-        );
+        ));
     }
     for c in cols.iter() {
         if let Some((slave, var)) = sys.original_of(c.slave, c.var.vr) {
             if !cols.iter().any(|k| k.slave == *slave && k.var.vr == var.vr) {
-                eprintln!(
+                notes.push(format!(
                     "warning: --vary {text}: the controller's model of {} varies but the plant's value does not \
                      (name both before '=' to tie them; --model-error silences this for a model-error study)",
                     sys.path(*slave, var)
-                );
+                ));
             }
         }
     }
@@ -201,6 +203,7 @@ pub fn build(sys: &System, vary: &[String], samples: Option<usize>, seed: u64) -
     }
     let mut factors = Vec::new();
     let mut columns: Vec<Column> = Vec::new();
+    let mut notes = Vec::new();
     for text in vary {
         let v = parse_vary(text).with_context(|| format!("--vary {text}"))?;
         let mut cols = Vec::new();
@@ -222,7 +225,7 @@ pub fn build(sys: &System, vary: &[String], samples: Option<usize>, seed: u64) -
             });
         }
         if !sys.model_error {
-            tie_copies(sys, text, &mut cols);
+            tie_copies(sys, text, &mut cols, &mut notes);
         }
         columns.extend(cols.iter().cloned());
         factors.push((text, v, cols));
@@ -277,6 +280,7 @@ pub fn build(sys: &System, vary: &[String], samples: Option<usize>, seed: u64) -
             }
             let block = rows.len() / levels[0].len().max(1);
             Ok(Designs {
+                notes: std::mem::take(&mut notes),
                 columns,
                 rows,
                 description: format!("grid {}", sizes.join(" x ")),
@@ -327,6 +331,7 @@ pub fn build(sys: &System, vary: &[String], samples: Option<usize>, seed: u64) -
                 })
                 .collect();
             Ok(Designs {
+                notes: std::mem::take(&mut notes),
                 columns,
                 rows,
                 description: format!("Latin hypercube of {n} (seed {seed})"),

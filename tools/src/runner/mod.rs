@@ -39,9 +39,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let mut sys = system::load(&args.file)?;
     let loading = loading.elapsed();
     let plan = plan(&sys, &args.sim)?;
-    for note in sys.configure(&args.sim.set, args.sim.model_error, plan.step)? {
-        eprintln!("{note}");
-    }
+    let notes = sys.configure(&args.sim.set, args.sim.model_error, plan.step)?;
     let probes = probes(&sys, &args.record)?;
     let inputs = read_inputs(&sys, &args.sim, &plan)?;
     let mut out: Box<dyn Write> = match &args.out {
@@ -54,6 +52,10 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let started = std::time::Instant::now();
     master::initialise(&mut sys, &plan, inputs.as_ref())?;
     let initialisation = started.elapsed();
+    // Once the FMUs have taken the values: a failed run is one line.
+    for note in notes {
+        eprintln!("{note}");
+    }
     // The header only once the FMUs have initialised: a refused value
     // leaves standard output empty.
     let header: Vec<&str> = std::iter::once("time")

@@ -145,7 +145,8 @@ pub fn parse(xml: &str) -> Result<SystemDecl> {
         .iter()
         .flat_map(|a| &a.annotation)
         .filter(|a| a.kind == COPIES_ANNOTATION)
-        .flat_map(|a| &a.tie)
+        .flat_map(|a| &a.copies)
+        .flat_map(|c| &c.tie)
         .map(|t| (t.parameter.clone(), t.copy.clone()))
         .collect();
     Ok(SystemDecl {
@@ -355,6 +356,12 @@ struct Annotation {
     master: Option<FixedStepMaster>,
     #[serde(rename = "Algorithm")]
     algorithm: Option<Algorithm>,
+    #[serde(rename = "ParameterCopies")]
+    copies: Option<ParameterCopies>,
+}
+
+#[derive(Deserialize)]
+struct ParameterCopies {
     #[serde(rename = "Tie", default)]
     tie: Vec<TieAttrs>,
 }

@@ -643,10 +643,7 @@ fn open_output(out: &Option<PathBuf>) -> Result<Box<dyn Write + Send>> {
 pub fn sweep(args: &SweepArgs) -> Result<()> {
     fmu_log::install();
     let started = Instant::now();
-    let (sys, inputs, notes) = prepare(args)?;
-    for note in notes {
-        eprintln!("{note}");
-    }
+    let (sys, inputs, mut notes) = prepare(args)?;
     let loading = started.elapsed();
     let plan = Plan {
         progress: false,
@@ -656,6 +653,11 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         inputs.check_covers(plan.start, plan.stop)?;
     }
     let designs = designs::build(&sys, &args.vary, args.samples, args.seed)?;
+    // Once the designs are valid: a refused sweep is one line.
+    notes.extend(designs.notes.iter().cloned());
+    for note in notes {
+        eprintln!("{note}");
+    }
     if args.serve {
         return serve::serve(args, sys, inputs, plan, designs, started, loading);
     }
