@@ -6,6 +6,8 @@
 //! * `slave`: one FMU instance, with errors that name instance, call and time
 //! * `system`: components, connections and parameter values, all checked
 //! * `values`: `--set` and SSV values against a variable's type and unit
+//! * `configure`: `--set` moving the controllers' copies, their period,
+//!   the copy check
 //! * `inputs`: `--input FILE.csv`, inputs driven from a time series
 //! * `master`: the Jacobi / Gauss–Seidel loop, recording, progress
 //! * `sweep`, `designs`, `metrics`: design studies (grids, Latin
@@ -14,6 +16,7 @@
 //! * `fmu_log`: what the FMUs log, attached to the error of a failed call
 
 mod args;
+mod configure;
 pub mod designs;
 mod fmu_log;
 pub mod inputs;
