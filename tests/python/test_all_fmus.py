@@ -24,7 +24,10 @@ def test_validates_and_runs_default_experiment(name):
     committed = (ROOT / "modelDescription" / f"{name}.xml").read_text()
     assert md.guid in committed
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
-    r = simulate_fmu(path, output=outputs)
+    # At the default experiment's step: fmpy would otherwise coarsen it to
+    # at most 1000 steps (0.4 ms for 0.3 s), which the sampled controllers,
+    # designed for their 0.1 ms sample_period, refuse.
+    r = simulate_fmu(path, output=outputs, output_interval=float(md.defaultExperiment.stepSize))
     assert r["time"][-1] == pytest.approx(float(md.defaultExperiment.stopTime))
     for o in outputs:
         assert np.all(np.isfinite(r[o])), o
