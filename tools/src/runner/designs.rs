@@ -104,6 +104,8 @@ pub struct Designs {
     /// Designs per level of the outermost factor (1 for a Latin
     /// hypercube): blocks of this many share the outer values.
     pub block: usize,
+    /// Lines for the user: the copies varied with the plant parameters.
+    pub notes: Vec<String>,
 }
 
 /// `x` as a value of `var` (Real, or an Integer that `x` must equal).
@@ -157,6 +159,43 @@ pub fn latin_hypercube(n: usize, dims: usize, seed: u64) -> Vec<Vec<f64>> {
     points
 }
 
+/// The controllers' copies of the plant parameters among `cols` vary with
+/// them (a column each, with a line saying so); a copy varied without its
+/// plant parameter is warned about. `--model-error` skips both.
+fn tie_copies(sys: &System, text: &str, cols: &mut Vec<Column>, notes: &mut Vec<String>) {
+    let mut added = Vec::new();
+    for c in cols.clone() {
+        for (slave, var) in sys.copies_of(c.slave, c.var.vr) {
+            if !cols.iter().any(|k| k.slave == *slave && k.var.vr == var.vr) {
+                let path = sys.path(*slave, var);
+                added.push(path.clone());
+                cols.push(Column {
+                    path,
+                    slave: *slave,
+                    var: var.clone(),
+                });
+            }
+        }
+    }
+    if !added.is_empty() {
+        notes.push(format!(
+            "--vary {text}: also varies {} (the controller's copy; --model-error varies only what --vary names)",
+            added.join(", ")
+        ));
+    }
+    for c in cols.iter() {
+        if let Some((slave, var)) = sys.original_of(c.slave, c.var.vr) {
+            if !cols.iter().any(|k| k.slave == *slave && k.var.vr == var.vr) {
+                notes.push(format!(
+                    "warning: --vary {text}: the controller's model of {} varies but the plant's value does not \
+                     (name both before '=' to tie them; --model-error silences this for a model-error study)",
+                    sys.path(*slave, var)
+                ));
+            }
+        }
+    }
+}
+
 /// The designs asked for by `--vary` (and `--samples`, `--seed`).
 pub fn build(sys: &System, vary: &[String], samples: Option<usize>, seed: u64) -> Result<Designs> {
     if vary.is_empty() {
@@ -164,6 +203,7 @@ pub fn build(sys: &System, vary: &[String], samples: Option<usize>, seed: u64) -
     }
     let mut factors = Vec::new();
     let mut columns: Vec<Column> = Vec::new();
+    let mut notes = Vec::new();
     for text in vary {
         let v = parse_vary(text).with_context(|| format!("--vary {text}"))?;
         let mut cols = Vec::new();
@@ -183,6 +223,9 @@ pub fn build(sys: &System, vary: &[String], samples: Option<usize>, seed: u64) -
                 slave,
                 var,
             });
+        }
+        if !sys.model_error {
+            tie_copies(sys, text, &mut cols, &mut notes);
         }
         columns.extend(cols.iter().cloned());
         factors.push((text, v, cols));
@@ -237,6 +280,7 @@ pub fn build(sys: &System, vary: &[String], samples: Option<usize>, seed: u64) -
             }
             let block = rows.len() / levels[0].len().max(1);
             Ok(Designs {
+                notes: std::mem::take(&mut notes),
                 columns,
                 rows,
                 description: format!("grid {}", sizes.join(" x ")),
@@ -287,6 +331,7 @@ pub fn build(sys: &System, vary: &[String], samples: Option<usize>, seed: u64) -
                 })
                 .collect();
             Ok(Designs {
+                notes: std::mem::take(&mut notes),
                 columns,
                 rows,
                 description: format!("Latin hypercube of {n} (seed {seed})"),

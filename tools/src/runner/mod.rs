@@ -6,6 +6,8 @@
 //! * `slave`: one FMU instance, with errors that name instance, call and time
 //! * `system`: components, connections and parameter values, all checked
 //! * `values`: `--set` and SSV values against a variable's type and unit
+//! * `configure`: `--set` moving the controllers' copies, their period,
+//!   the copy check
 //! * `inputs`: `--input FILE.csv`, inputs driven from a time series
 //! * `master`: the Jacobi / Gauss–Seidel loop, recording, progress
 //! * `sweep`, `designs`, `metrics`: design studies (grids, Latin
@@ -18,6 +20,7 @@
 //! * `info`: `actuator-fmus info`, what an .fmu or .ssp holds
 
 mod args;
+mod configure;
 mod csv_text;
 pub mod designs;
 mod fmu_log;
@@ -48,17 +51,19 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let loading = std::time::Instant::now();
     let mut sys = system::load(&args.file)?;
     let loading = loading.elapsed();
-    for text in &args.sim.set {
-        sys.add_override(text)?;
-    }
-    let probes = probes(&sys, &args.record)?;
     let mut plan = plan(&sys, &args.sim)?;
     plan.record_every = record_every(args.output_interval, plan.step)?;
+    let notes = sys.configure(&args.sim.set, args.sim.model_error, plan.step)?;
+    let probes = probes(&sys, &args.record)?;
     let inputs = read_inputs(&sys, &args.sim, &plan)?;
     let mut out = output::Output::open(args.out.as_deref())?;
     let started = std::time::Instant::now();
     master::initialise(&mut sys, &plan, inputs.as_ref())?;
     let initialisation = started.elapsed();
+    // Once the FMUs have taken the values: a failed run is one line.
+    for note in notes {
+        eprintln!("{note}");
+    }
     // The header only once the FMUs have initialised: a refused value
     // leaves standard output empty.
     let header: Vec<&str> = std::iter::once("time")

@@ -254,20 +254,19 @@ impl Timing {
 }
 
 /// A loaded system with its parameter overrides and inputs, as every worker
-/// prepares it.
-fn prepare(args: &SweepArgs) -> Result<(System, Option<Inputs>)> {
-    let sys = {
+/// prepares it, and the lines [`System::configure`] has for the user.
+fn prepare(args: &SweepArgs) -> Result<(System, Option<Inputs>, Vec<String>)> {
+    let (sys, notes) = {
         let mut sys = system::load(&args.file)?;
-        for text in &args.sim.set {
-            sys.add_override(text)?;
-        }
-        sys
+        let step = super::plan(&sys, &args.sim)?.step;
+        let notes = sys.configure(&args.sim.set, args.sim.model_error, step)?;
+        (sys, notes)
     };
     let inputs = match &args.sim.input {
         Some(path) => Some(Inputs::read(path, &sys, args.sim.interpolation)?),
         None => None,
     };
-    Ok((sys, inputs))
+    Ok((sys, inputs, notes))
 }
 
 /// The key of what a design gives slave `i` before initialisation.
@@ -635,7 +634,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
     fmu_log::install();
     interrupt::install();
     let started = Instant::now();
-    let (sys, inputs) = prepare(args)?;
+    let (sys, inputs, mut notes) = prepare(args)?;
     let loading = started.elapsed();
     let plan = Plan {
         progress: false,
@@ -645,6 +644,11 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
         inputs.check_covers(plan.start, plan.stop)?;
     }
     let designs = designs::build(&sys, &args.vary, args.samples, args.seed)?;
+    // Once the designs are valid: a refused sweep is one line.
+    notes.extend(designs.notes.iter().cloned());
+    for note in notes {
+        eprintln!("{note}");
+    }
     if args.serve {
         return serve::serve(args, sys, inputs, plan, designs, started, loading);
     }
@@ -743,7 +747,7 @@ pub fn sweep(args: &SweepArgs) -> Result<()> {
             .map(|_| {
                 s.spawn(|| {
                     let t = Instant::now();
-                    let prepared = prepare(args).and_then(|(sys, inputs)| {
+                    let prepared = prepare(args).and_then(|(sys, inputs, _)| {
                         Worker::new(sys, inputs, &job, &shared, t.elapsed())
                     });
                     match prepared {

@@ -28,8 +28,19 @@ pub struct System {
     /// Start values applied in initialisation mode, in order (later wins).
     pub parameters: Vec<(usize, VarInfo, Value)>,
     pub experiment: Experiment,
+    /// Controllers' copies of plant parameters, from the system file.
+    pub ties: Vec<Tie>,
+    /// `--model-error`: each value set goes only where it is named, and
+    /// copies that differ from the plant are not reported.
+    pub model_error: bool,
     /// A single FMU: variables may be named without the instance prefix.
     single: bool,
+}
+
+/// A controller parameter (`copy`) that models a plant's (`parameter`).
+pub struct Tie {
+    pub parameter: (usize, VarInfo),
+    pub copy: (usize, VarInfo),
 }
 
 pub fn load(path: &Path) -> Result<System> {
@@ -47,6 +58,8 @@ pub fn load(path: &Path) -> Result<System> {
                 links: Vec::new(),
                 parameters: Vec::new(),
                 experiment,
+                ties: Vec::new(),
+                model_error: false,
                 single: true,
             })
         }
@@ -95,6 +108,8 @@ fn load_ssp(path: &Path, bytes: Vec<u8>) -> Result<System> {
             stop: decl.stop_time,
             step: decl.step_size,
         },
+        ties: Vec::new(),
+        model_error: false,
         single: false,
     };
     for (i, c) in decl.components.iter().enumerate() {
@@ -117,6 +132,19 @@ fn load_ssp(path: &Path, bytes: Vec<u8>) -> Result<System> {
             )
         })?;
         system.links.push(link);
+    }
+    for (parameter, copy) in &decl.ties {
+        let end = |path: &str| -> Result<(usize, VarInfo)> {
+            let (i, var) = system
+                .resolve(path)
+                .with_context(|| format!("{shown}: tied parameters {parameter} and {copy}"))?;
+            Ok((i, var.clone()))
+        };
+        let tie = Tie {
+            parameter: end(parameter)?,
+            copy: end(copy)?,
+        };
+        system.ties.push(tie);
     }
     Ok(system)
 }
