@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ElectricActuator" guid="{1ad1ef7a-8853-5baf-bad7-3909eba1f782}" description="DC motor driving an inertial load through an elastic harmonic drive (HyQ HAA joint, seed 000), with current loop, amplifier limits, catalogue stiffness, hysteresis, friction, mesh efficiency and heating" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ElectricActuator" guid="{3054fc78-fcf7-50d0-b638-a756b533aa70}" description="DC motor driving an inertial load through an elastic harmonic drive (HyQ HAA joint, seed 000), with current loop, amplifier limits, catalogue stiffness, hysteresis, friction, mesh efficiency and heating" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ElectricActuator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -64,6 +64,7 @@
       <BaseUnit s="-1" rad="1"/>
       <DisplayUnit name="deg/s" factor="57.29577951308232"/>
       <DisplayUnit name="rpm" factor="9.549296585513721"/>
+      <DisplayUnit name="Hz" factor="0.15915494309189535"/>
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>

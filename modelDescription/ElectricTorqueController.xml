@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ElectricTorqueController" guid="{670bbcc1-2153-5101-bcd8-ea9719549500}" description="Torque PID with load motion compensation for a geared DC motor, auto-tuned (seed 000, H(11))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ElectricTorqueController" guid="{bd67bfea-7549-51e9-b34f-c54569e56943}" description="Torque PID with load motion compensation for a geared DC motor, auto-tuned (seed 000, H(11))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ElectricTorqueController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -52,6 +52,7 @@
       <BaseUnit s="-1" rad="1"/>
       <DisplayUnit name="deg/s" factor="57.29577951308232"/>
       <DisplayUnit name="rpm" factor="9.549296585513721"/>
+      <DisplayUnit name="Hz" factor="0.15915494309189535"/>
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
@@ -185,7 +186,7 @@
     <ScalarVariable name="derivative_filter_time" valueReference="305" description="Time constant T_f of the derivative filter when auto_tune is off" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Time" unit="s" start="0" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="sample_period" valueReference="306" description="Controller period the gains are tuned for; use the master's communication step" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sample_period" valueReference="306" description="Controller period the gains are tuned for; a doStep of any other size is refused (fmi2Error), so set it to the master's communication step" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Time" unit="s" displayUnit="ms" start="1e-4" min="1e-6" max="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="proportional_gain_used" valueReference="400" description="K_p in use" causality="calculatedParameter" variability="fixed" initial="calculated">

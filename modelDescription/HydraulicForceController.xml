@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicForceController" guid="{f3e8ce12-0ca3-54b7-830a-021dedbe9c9d}" description="Force PID with load motion compensation for a valve-controlled cylinder, auto-tuned (seed 000, H(10))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicForceController" guid="{1e0bbe98-409c-583c-abe9-bd50f266b440}" description="Force PID with load motion compensation for a valve-controlled cylinder, auto-tuned (seed 000, H(10))" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicForceController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -57,6 +57,7 @@
       <BaseUnit s="-1" rad="1"/>
       <DisplayUnit name="deg/s" factor="57.29577951308232"/>
       <DisplayUnit name="rpm" factor="9.549296585513721"/>
+      <DisplayUnit name="Hz" factor="0.15915494309189535"/>
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
@@ -178,8 +179,8 @@
     <ScalarVariable name="nominal_pressure_drop" valueReference="109" description="Pressure drop per metering edge at which nominal_flow is rated" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Pressure" unit="Pa" displayUnit="bar" start="3500000" min="2.2250738585072014e-308"/>
     </ScalarVariable>
-    <ScalarVariable name="valve_natural_frequency" valueReference="110" description="Spool natural frequency w_v (seed 000: 1600 rad/s)" causality="parameter" variability="fixed" initial="exact">
-      <Real declaredType="AngularVelocity" unit="rad/s" start="1600" min="2.2250738585072014e-308"/>
+    <ScalarVariable name="valve_natural_frequency" valueReference="110" description="Spool natural frequency w_v, where the spool lags the command by 90 deg (seed 000: 1600 rad/s = 254.6 Hz)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="AngularVelocity" unit="rad/s" displayUnit="Hz" start="1600" min="2.2250738585072014e-308"/>
     </ScalarVariable>
     <ScalarVariable name="valve_damping" valueReference="111" description="Spool damping ratio D_v (seed 000: 0.5)" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Dimensionless" unit="1" start="0.5" min="2.2250738585072014e-308"/>
@@ -217,7 +218,7 @@
     <ScalarVariable name="derivative_filter_time" valueReference="305" description="Time constant T_f of the derivative filter when auto_tune is off" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Time" unit="s" start="0" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="sample_period" valueReference="306" description="Controller period the gains are tuned for; use the master's communication step" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sample_period" valueReference="306" description="Controller period the gains are tuned for; a doStep of any other size is refused (fmi2Error), so set it to the master's communication step" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Time" unit="s" displayUnit="ms" start="1e-4" min="1e-6" max="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="proportional_gain_used" valueReference="400" description="K_p in use" causality="calculatedParameter" variability="fixed" initial="calculated">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SeaPlant" guid="{c7828786-584b-58a8-9a09-a79dc3641f0c}" description="Series elastic actuator in joint coordinates: motor, spring and joint inertia (UT-SEA, seed 002)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SeaPlant" guid="{97fb1288-96e8-582a-9e21-49ea43d6ffa1}" description="Series elastic actuator in joint coordinates: motor, spring and joint inertia (UT-SEA, seed 002)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SeaPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -30,6 +30,7 @@
       <BaseUnit s="-1" rad="1"/>
       <DisplayUnit name="deg/s" factor="57.29577951308232"/>
       <DisplayUnit name="rpm" factor="9.549296585513721"/>
+      <DisplayUnit name="Hz" factor="0.15915494309189535"/>
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>

@@ -2,13 +2,13 @@
 //! `actuator-fmus model-description` from the declarations; do not edit
 //! (`actuator-fmus model-description --check` fails when it is stale).
 
-pub const ELECTRIC_ACTUATOR: &str = "{1ad1ef7a-8853-5baf-bad7-3909eba1f782}";
-pub const ELECTRIC_TORQUE_CONTROLLER: &str = "{670bbcc1-2153-5101-bcd8-ea9719549500}";
-pub const HYDRAULIC_ACTUATOR: &str = "{26c8d16f-7053-5e68-b73d-ad122fb5d827}";
-pub const HYDRAULIC_CYLINDER: &str = "{abfb47ba-0204-5185-9068-1795e3d4c542}";
-pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{f3e8ce12-0ca3-54b7-830a-021dedbe9c9d}";
-pub const HYDRAULIC_POWER_UNIT: &str = "{ebc89d13-fade-59e8-b43e-437d8a44b4ad}";
+pub const ELECTRIC_ACTUATOR: &str = "{3054fc78-fcf7-50d0-b638-a756b533aa70}";
+pub const ELECTRIC_TORQUE_CONTROLLER: &str = "{bd67bfea-7549-51e9-b34f-c54569e56943}";
+pub const HYDRAULIC_ACTUATOR: &str = "{a3ceacbf-c774-5685-8417-626dcc0a7f9e}";
+pub const HYDRAULIC_CYLINDER: &str = "{dbd3b75e-f904-5bc6-91b6-6c8eec74f1ef}";
+pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{1e0bbe98-409c-583c-abe9-bd50f266b440}";
+pub const HYDRAULIC_POWER_UNIT: &str = "{af075192-3a87-52f5-b7be-ecc88432c12b}";
 pub const LOAD_MASS: &str = "{36d643bc-3cc8-58e7-97d3-842f2d3941e9}";
 pub const REFERENCE_SIGNAL: &str = "{edf25aa4-1440-589a-a25e-1fde335da4c2}";
 pub const SEA_IMPEDANCE_CONTROLLER: &str = "{27d1d484-4134-53b0-aba7-f0a33cc9a7a6}";
-pub const SEA_PLANT: &str = "{c7828786-584b-58a8-9a09-a79dc3641f0c}";
+pub const SEA_PLANT: &str = "{97fb1288-96e8-582a-9e21-49ea43d6ffa1}";
