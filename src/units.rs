@@ -94,6 +94,12 @@ pub const RADIAN_PER_SECOND: Unit = unit(
         du("rpm", 60.0 / (2.0 * std::f64::consts::PI)),
     ],
 );
+pub const RADIAN_PER_SECOND_SQUARED: Unit = unit(
+    "rad/s2",
+    "AngularAcceleration",
+    [0, 0, -2, 0, 0, 0, 0, 1],
+    &[du("deg/s2", DEG)],
+);
 pub const RADIAN: Unit = unit("rad", "Angle", [0, 0, 0, 0, 0, 0, 0, 1], &[du("deg", DEG)]);
 pub const NEWTON_METRE: Unit = unit("N.m", "Torque", [1, 2, -2, 0, 0, 0, 0, 0], &[]);
 pub const NEWTON_METRE_PER_RADIAN: Unit = unit(

@@ -10,5 +10,6 @@ pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{060bf652-4b40-5399-aa62-e177da5e7
 pub const HYDRAULIC_POWER_UNIT: &str = "{ebc89d13-fade-59e8-b43e-437d8a44b4ad}";
 pub const LOAD_MASS: &str = "{36d643bc-3cc8-58e7-97d3-842f2d3941e9}";
 pub const REFERENCE_SIGNAL: &str = "{edf25aa4-1440-589a-a25e-1fde335da4c2}";
+pub const ROTATIONAL_LOAD: &str = "{5f91059e-2009-5bac-9f64-88916275bc8e}";
 pub const SEA_IMPEDANCE_CONTROLLER: &str = "{f2e38a69-b26f-5f42-a9d2-cae0fbe79dab}";
 pub const SEA_PLANT: &str = "{69f3d05c-4f00-5d36-933a-b800e303f8a5}";

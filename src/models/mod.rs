@@ -23,6 +23,7 @@ mod hydraulic_variables;
 pub mod load_mass;
 pub mod plant_parameters;
 pub mod reference_signal;
+pub mod rotational_load;
 pub mod sea_impedance_controller;
 pub mod sea_parameters;
 pub mod sea_plant;
@@ -35,6 +36,7 @@ pub use hydraulic_force_controller::HydraulicForceController;
 pub use hydraulic_power_unit::HydraulicPowerUnit;
 pub use load_mass::LoadMass;
 pub use reference_signal::ReferenceSignal;
+pub use rotational_load::RotationalLoad;
 pub use sea_impedance_controller::SeaImpedanceController;
 pub use sea_plant::SeaPlant;
 
@@ -67,6 +69,7 @@ pub fn for_each_fmu(visitor: &mut impl FmuVisitor) {
     visitor.visit::<HydraulicCylinder>();
     visitor.visit::<LoadMass>();
     visitor.visit::<HydraulicPowerUnit>();
+    visitor.visit::<RotationalLoad>();
 }
 
 /// The model identifiers of every registered FMU, in registry order.

@@ -6,5 +6,6 @@ pub mod friction;
 pub mod hydraulic;
 pub mod load_mass;
 pub mod power_unit;
+pub mod rotational_load;
 pub mod sea;
 pub mod valve;

@@ -6,7 +6,7 @@ use std::str::FromStr;
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind};
 use actuator_fmus::models::{
     ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicCylinder,
-    HydraulicForceController, HydraulicPowerUnit, LoadMass, ReferenceSignal,
+    HydraulicForceController, HydraulicPowerUnit, LoadMass, ReferenceSignal, RotationalLoad,
     SeaImpedanceController, SeaPlant,
 };
 use actuator_fmus_tools::packaging::all_fmus;
@@ -105,9 +105,10 @@ fn every_model_description_is_consistent() {
     check_model::<HydraulicCylinder>();
     check_model::<LoadMass>();
     check_model::<HydraulicPowerUnit>();
+    check_model::<RotationalLoad>();
     assert_eq!(
         all_fmus().len(),
-        10,
+        11,
         "a new FMU needs a check_model line here"
     );
 }
