@@ -2,14 +2,19 @@
 //! `actuator-fmus model-description` from the declarations; do not edit
 //! (`actuator-fmus model-description --check` fails when it is stale).
 
+pub const ANGLE_SENSOR: &str = "{2ac81dad-903f-51e2-a752-fb909da77675}";
 pub const ELECTRIC_ACTUATOR: &str = "{066be560-de5d-5ca0-9741-91597decd5e3}";
 pub const ELECTRIC_TORQUE_CONTROLLER: &str = "{16560c80-7eaf-566a-beff-351961ccff73}";
+pub const FORCE_SENSOR: &str = "{6c159a6a-d09e-5e3f-b970-131a356a0c93}";
 pub const HYDRAULIC_ACTUATOR: &str = "{26c8d16f-7053-5e68-b73d-ad122fb5d827}";
 pub const HYDRAULIC_CYLINDER: &str = "{abfb47ba-0204-5185-9068-1795e3d4c542}";
 pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{060bf652-4b40-5399-aa62-e177da5e7a5d}";
 pub const HYDRAULIC_POWER_UNIT: &str = "{ebc89d13-fade-59e8-b43e-437d8a44b4ad}";
 pub const LOAD_MASS: &str = "{36d643bc-3cc8-58e7-97d3-842f2d3941e9}";
+pub const POSITION_SENSOR: &str = "{78d8c1ed-ea5a-575e-a656-94ec8b517a1c}";
+pub const PRESSURE_SENSOR: &str = "{93e6beff-3c38-5f89-81c1-ba61e3ae3a0a}";
 pub const REFERENCE_SIGNAL: &str = "{edf25aa4-1440-589a-a25e-1fde335da4c2}";
 pub const ROTATIONAL_LOAD: &str = "{5f91059e-2009-5bac-9f64-88916275bc8e}";
 pub const SEA_IMPEDANCE_CONTROLLER: &str = "{f2e38a69-b26f-5f42-a9d2-cae0fbe79dab}";
 pub const SEA_PLANT: &str = "{69f3d05c-4f00-5d36-933a-b800e303f8a5}";
+pub const TORQUE_SENSOR: &str = "{ded3a44a-3846-520b-9e50-c851de99e6a3}";

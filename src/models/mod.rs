@@ -27,6 +27,7 @@ pub mod rotational_load;
 pub mod sea_impedance_controller;
 pub mod sea_parameters;
 pub mod sea_plant;
+pub mod sensor;
 
 pub use electric_actuator::ElectricActuator;
 pub use electric_torque_controller::ElectricTorqueController;
@@ -39,6 +40,7 @@ pub use reference_signal::ReferenceSignal;
 pub use rotational_load::RotationalLoad;
 pub use sea_impedance_controller::SeaImpedanceController;
 pub use sea_plant::SeaPlant;
+pub use sensor::{AngleSensor, ForceSensor, PositionSensor, PressureSensor, TorqueSensor};
 
 use crate::fmi2::{FmuModel, Provenance};
 
@@ -70,6 +72,11 @@ pub fn for_each_fmu(visitor: &mut impl FmuVisitor) {
     visitor.visit::<LoadMass>();
     visitor.visit::<HydraulicPowerUnit>();
     visitor.visit::<RotationalLoad>();
+    visitor.visit::<AngleSensor>();
+    visitor.visit::<PositionSensor>();
+    visitor.visit::<ForceSensor>();
+    visitor.visit::<TorqueSensor>();
+    visitor.visit::<PressureSensor>();
 }
 
 /// The model identifiers of every registered FMU, in registry order.

@@ -8,4 +8,5 @@ pub mod load_mass;
 pub mod power_unit;
 pub mod rotational_load;
 pub mod sea;
+pub mod sensor;
 pub mod valve;

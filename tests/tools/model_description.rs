@@ -5,9 +5,10 @@ use std::str::FromStr;
 
 use actuator_fmus::fmi2::{Causality, FmuModel, Kind};
 use actuator_fmus::models::{
-    ElectricActuator, ElectricTorqueController, HydraulicActuator, HydraulicCylinder,
-    HydraulicForceController, HydraulicPowerUnit, LoadMass, ReferenceSignal, RotationalLoad,
-    SeaImpedanceController, SeaPlant,
+    AngleSensor, ElectricActuator, ElectricTorqueController, ForceSensor, HydraulicActuator,
+    HydraulicCylinder, HydraulicForceController, HydraulicPowerUnit, LoadMass, PositionSensor,
+    PressureSensor, ReferenceSignal, RotationalLoad, SeaImpedanceController, SeaPlant,
+    TorqueSensor,
 };
 use actuator_fmus_tools::packaging::all_fmus;
 use fmi::fmi2::schema::Fmi2ModelDescription;
@@ -106,9 +107,14 @@ fn every_model_description_is_consistent() {
     check_model::<LoadMass>();
     check_model::<HydraulicPowerUnit>();
     check_model::<RotationalLoad>();
+    check_model::<AngleSensor>();
+    check_model::<PositionSensor>();
+    check_model::<ForceSensor>();
+    check_model::<TorqueSensor>();
+    check_model::<PressureSensor>();
     assert_eq!(
         all_fmus().len(),
-        11,
+        16,
         "a new FMU needs a check_model line here"
     );
 }
