@@ -16,5 +16,5 @@ pub const PRESSURE_SENSOR: &str = "{93e6beff-3c38-5f89-81c1-ba61e3ae3a0a}";
 pub const REFERENCE_SIGNAL: &str = "{edf25aa4-1440-589a-a25e-1fde335da4c2}";
 pub const ROTATIONAL_LOAD: &str = "{5f91059e-2009-5bac-9f64-88916275bc8e}";
 pub const SEA_IMPEDANCE_CONTROLLER: &str = "{f2e38a69-b26f-5f42-a9d2-cae0fbe79dab}";
-pub const SEA_PLANT: &str = "{69f3d05c-4f00-5d36-933a-b800e303f8a5}";
+pub const SEA_PLANT: &str = "{c8764a3a-ddac-5439-93fb-8051059123c9}";
 pub const TORQUE_SENSOR: &str = "{ded3a44a-3846-520b-9e50-c851de99e6a3}";

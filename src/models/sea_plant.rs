@@ -7,6 +7,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Provenance, Variable};
 use crate::physics::sea::{self, Inputs, Parameters, State, StepMap};
+use crate::physics::sea_effects::{self, DampedStepMap, Effects, FRICTION_TOLERANCES};
+use crate::solver::{self, StepControl};
 use crate::units::*;
 use crate::{real_out, real_var};
 
@@ -15,11 +17,18 @@ pub struct SeaPlant {
     pub p: Parameters,
     pub u: Inputs,
     pub s: State,
+    /// The added effects, off by default.
+    pub e: Effects,
+    /// The integrator's step-size state, used with friction only.
+    pub solver: StepControl,
     /// Phi and Gamma of the last step size. A pure function of the
     /// parameters and the step, so it is rebuilt after a restore instead of
     /// being serialised; the rebuilt map is bitwise the same.
     #[serde(skip)]
     step_map: Option<StepMap>,
+    /// The same with the spring damper (rebuilt likewise).
+    #[serde(skip)]
+    damped_map: Option<DampedStepMap>,
 }
 
 type S = SeaPlant;
@@ -73,8 +82,38 @@ static VARIABLES: LazyLock<Vec<Variable<S>>> = LazyLock::new(|| {
             .display("deg")
             .describe("Initial joint angle q_j(0); the joint starts at rest, the spring at k (q_m(0) - q_j(0))"),
     ]);
+    v.extend(effects());
     v
 });
+
+/// The added effects' parameters (docs/model-reference.md, SeaPlant:
+/// added effects), each off at its default.
+fn effects() -> [Variable<S>; 5] {
+    let none = Effects::NONE;
+    [
+        real_var!(S, "current_limit", 120, AMPERE, e.current_limit)
+            .parameter(none.current_limit)
+            .non_negative()
+            .describe("Amplifier current limit I_max: motor_current is clamped to +-I_max; 0 = none"),
+        real_var!(S, "coulomb_friction", 121, NEWTON_METRE, e.coulomb_friction)
+            .parameter(none.coulomb_friction)
+            .non_negative()
+            .describe("Coulomb friction torque T_C at the motor in joint coordinates (smooth Stribeck curve, as ElectricActuator's input-side friction); 0 = none"),
+        real_var!(S, "breakaway_friction", 122, NEWTON_METRE, e.breakaway_friction)
+            .parameter(none.breakaway_friction)
+            .non_negative()
+            .describe("Breakaway (static) friction torque T_brk >= coulomb_friction at the motor, reached at breakaway_velocity; 0 with coulomb_friction 0 = no friction"),
+        real_var!(S, "breakaway_velocity", 123, RADIAN_PER_SECOND, e.breakaway_velocity)
+            .parameter(none.breakaway_velocity)
+            .positive()
+            .display("deg/s")
+            .describe("Motor velocity (joint coordinates) at which the friction peaks at breakaway_friction"),
+        real_var!(S, "spring_damping", 124, NEWTON_METRE_SECOND_PER_RADIAN, e.spring_damping)
+            .parameter(none.spring_damping)
+            .non_negative()
+            .describe("Damping b_k in parallel with the spring: k (q_m - q_j) + b_k (q_m' - q_j') acts on the joint and, opposite, on the motor; spring_torque stays k (q_m - q_j); 0 = none"),
+    ]
+}
 
 impl FmuModel for SeaPlant {
     const GUID: &str = super::guids::SEA_PLANT;
@@ -112,18 +151,53 @@ impl FmuModel for SeaPlant {
     /// Every parameter's range is declared (and so enforced at
     /// fmi2SetReal); no rule ties parameters together.
     fn validate(&self) -> Result<(), ModelError> {
+        let e = &self.e;
+        if e.has_friction() && e.breakaway_friction < e.coulomb_friction {
+            return Err(ModelError::parameter(
+                "breakaway_friction",
+                e.breakaway_friction,
+                &format!("must be at least coulomb_friction = {}", e.coulomb_friction),
+            ));
+        }
         Ok(())
     }
 
     fn initialize(&mut self) -> Result<(), ModelError> {
         self.s = self.p.initial_state();
         self.step_map = None;
+        self.damped_map = None;
+        self.solver = StepControl::default();
         Ok(())
     }
 
-    fn do_step(&mut self, _time: f64, step: f64) -> Result<(), ModelError> {
-        let map = StepMap::cached(&mut self.step_map, &self.p, step, || self.p.step_map(step));
-        let next = sea::advance(map, &self.s, &self.u);
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
+        let (p, e) = (self.p, self.e);
+        let u = e.limited(&self.u);
+        let next = if e.has_friction() {
+            let mut s = self.s;
+            let mut control = self.solver;
+            solver::integrate(
+                |_, s| e.derivatives(&p, &u, s),
+                |_| {},
+                time,
+                time + step,
+                &mut s,
+                &mut control,
+                &FRICTION_TOLERANCES,
+            )
+            .map_err(|err| ModelError::new(err.to_string()))?;
+            self.solver = control;
+            s
+        } else if e.spring_damping > 0.0 {
+            let key = (p, e);
+            let map = DampedStepMap::cached(&mut self.damped_map, &key, step, || {
+                sea_effects::damped_step_map(&p, &e, step)
+            });
+            sea::advance_with(map, &self.s, &u)
+        } else {
+            let map = StepMap::cached(&mut self.step_map, &p, step, || p.step_map(step));
+            sea::advance(map, &self.s, &u)
+        };
         if !next.iter().all(|x| x.is_finite()) {
             return Err(ModelError::new(format!(
                 "state not finite after a step of {step} s (inputs i_m = {} A, tau_ext = {} N.m)",

@@ -8,5 +8,6 @@ pub mod load_mass;
 pub mod power_unit;
 pub mod rotational_load;
 pub mod sea;
+pub mod sea_effects;
 pub mod sensor;
 pub mod valve;

@@ -138,6 +138,16 @@ pub type StepMap = zoh::StepMap<Parameters, 4, 2>;
 
 /// One step of the map with inputs u held.
 pub fn advance(map: &StepMap, s: &State, u: &Inputs) -> State {
+    advance_with(map, s, u)
+}
+
+/// One step of any map of this plant's state and inputs (the added
+/// effects' damped map too).
+pub fn advance_with<P: PartialEq + Copy>(
+    map: &zoh::StepMap<P, 4, 2>,
+    s: &State,
+    u: &Inputs,
+) -> State {
     let u = SVector::from([u.motor_current, u.external_torque]);
     map.advance(&SVector::from(*s), &u).into()
 }
