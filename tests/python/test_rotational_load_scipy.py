@@ -37,4 +37,4 @@ def test_rotational_load_with_gravity_matches_scipy():
         errors.append(err)
         print(f"RotationalLoad with gravity against scipy DOP853: {name} {err:.1e} of range")
     assert np.ptp(ref.y[0]) > 1.0, "the load swings through a large angle (the sine matters)"
-    assert max(errors) < 1e-8
+    assert max(errors) < 1e-10
