@@ -160,8 +160,7 @@ fn the_delay_is_a_whole_number_of_steps() {
     let err = s
         .inst
         .do_step(s.time, 2.0 * H)
-        .err()
-        .expect("refused")
+        .expect_err("refused")
         .message;
     println!("{err}");
     assert!(err.contains("constant communication step"), "{err}");

@@ -171,7 +171,8 @@ impl<Q: Quantity> FmuModel for Sensor<Q> {
 
     fn validate(&self) -> Result<(), ModelError> {
         let p = &self.p;
-        if !(p.minimum < p.maximum) {
+        // Both are finite (the runtime refuses others on set).
+        if p.minimum >= p.maximum {
             return Err(ModelError::new(format!(
                 "minimum = {} must be below maximum = {}",
                 p.minimum, p.maximum
