@@ -98,6 +98,12 @@ pub const RADIAN_PER_SECOND: Unit = unit(
         du("Hz", 1.0 / (2.0 * std::f64::consts::PI)),
     ],
 );
+pub const RADIAN_PER_SECOND_SQUARED: Unit = unit(
+    "rad/s2",
+    "AngularAcceleration",
+    [0, 0, -2, 0, 0, 0, 0, 1],
+    &[du("deg/s2", DEG)],
+);
 // arcmin: harmonic-drive catalogues give torsion and hysteresis in it.
 pub const RADIAN: Unit = unit(
     "rad",

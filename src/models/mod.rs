@@ -23,9 +23,11 @@ mod hydraulic_variables;
 pub mod load_mass;
 pub mod plant_parameters;
 pub mod reference_signal;
+pub mod rotational_load;
 pub mod sea_impedance_controller;
 pub mod sea_parameters;
 pub mod sea_plant;
+pub mod sensor;
 
 pub use electric_actuator::ElectricActuator;
 pub use electric_torque_controller::ElectricTorqueController;
@@ -35,8 +37,10 @@ pub use hydraulic_force_controller::HydraulicForceController;
 pub use hydraulic_power_unit::HydraulicPowerUnit;
 pub use load_mass::LoadMass;
 pub use reference_signal::ReferenceSignal;
+pub use rotational_load::RotationalLoad;
 pub use sea_impedance_controller::SeaImpedanceController;
 pub use sea_plant::SeaPlant;
+pub use sensor::{AngleSensor, ForceSensor, PositionSensor, PressureSensor, TorqueSensor};
 
 use crate::fmi2::{FmuModel, Provenance};
 
@@ -67,6 +71,12 @@ pub fn for_each_fmu(visitor: &mut impl FmuVisitor) {
     visitor.visit::<HydraulicCylinder>();
     visitor.visit::<LoadMass>();
     visitor.visit::<HydraulicPowerUnit>();
+    visitor.visit::<RotationalLoad>();
+    visitor.visit::<AngleSensor>();
+    visitor.visit::<PositionSensor>();
+    visitor.visit::<ForceSensor>();
+    visitor.visit::<TorqueSensor>();
+    visitor.visit::<PressureSensor>();
 }
 
 /// The model identifiers of every registered FMU, in registry order.
