@@ -1,9 +1,9 @@
 //! The CSV text of `run`, written straight into a reused byte buffer: the
 //! same text as `fmi2_export::format_real` (shortest round-trip digits,
-//! plain between 1e-3 and 1e7, exponent form outside), from `ryu`'s
-//! digits without a String per value; times rounded to 13 significant
-//! digits as `format!("{t:.12e}")` did, without formatting and parsing
-//! them.
+//! plain between 1e-3 and 1e7, exponent form outside), from `zmij`'s
+//! digits (the same shortest digits as `ryu`, computed faster) without a
+//! String per value; times rounded to 13 significant digits as
+//! `format!("{t:.12e}")` did, without formatting and parsing them.
 
 use super::values::Value;
 
@@ -18,7 +18,7 @@ struct Decimal {
 }
 
 impl Decimal {
-    fn of(v: f64, buffer: &mut ryu::Buffer) -> Decimal {
+    fn of(v: f64, buffer: &mut zmij::Buffer) -> Decimal {
         let text = buffer.format_finite(v).as_bytes();
         let (negative, text) = match text.first() {
             Some(b'-') => (true, &text[1..]),
@@ -128,9 +128,11 @@ impl Decimal {
     }
 }
 
+/// "-7", "16" or (as zmij writes it) "+16".
 fn parse_exponent(text: &[u8]) -> i32 {
     let (negative, digits) = match text.first() {
         Some(b'-') => (true, &text[1..]),
+        Some(b'+') => (false, &text[1..]),
         _ => (false, text),
     };
     let e = digits
@@ -162,7 +164,9 @@ fn may_tie(v: f64) -> bool {
         // An integer: its last digit is even or it has at most 16 digits.
         return false;
     }
-    let log10_lower = ((e + 52) as f64 * std::f64::consts::LOG10_2).floor() as i32 - 1;
+    // floor((e + 52) log10 2) - 1 in integers (78913 / 2^18 = log10 2 to
+    // 1e-6, exact floors for |e + 52| < 1650), without a libm call per value.
+    let log10_lower = ((e + 52) * 78913).div_euclid(1 << 18) - 1;
     fractional + log10_lower < 18
 }
 
@@ -182,21 +186,36 @@ fn special(v: f64) -> Option<&'static [u8]> {
 /// Formats rows of a CSV into one buffer.
 #[derive(Default)]
 pub struct RowWriter {
-    ryu: ryu::Buffer,
+    digits: zmij::Buffer,
     pub line: Vec<u8>,
-    /// Per column: the last value's bits and text (a signal that holds
-    /// its value is copied, not formatted again).
-    last: Vec<(u64, Text)>,
+    /// Per column: the last value and its text (a signal that holds its
+    /// value is copied, not formatted again).
+    held: Vec<Held>,
 }
 
-/// A formatted number: at most 24 bytes (`-2.2250738585072014e-308`).
+/// Longer than any formatted number (`-2.2250738585072014e-308`: 24).
+const HELD: usize = 32;
+
 #[derive(Clone, Copy)]
-struct Text {
-    bytes: [u8; 32],
+struct Held {
+    bits: u64,
+    /// 0: nothing held yet.
     len: u8,
+    text: [u8; HELD],
 }
 
 impl RowWriter {
+    /// One line: the time, then each value after a comma, and a newline.
+    pub fn row(&mut self, time: f64, values: &[Value]) {
+        self.line.clear();
+        self.time(time);
+        for (column, v) in values.iter().enumerate() {
+            self.line.push(b',');
+            self.value(column, v);
+        }
+        self.line.push(b'\n');
+    }
+
     /// `v` as `fmi2_export::format_real(v)`.
     pub fn real(&mut self, v: f64) {
         if let Some(text) = special(v) {
@@ -205,8 +224,9 @@ impl RowWriter {
         }
         let a = v.abs();
         if may_tie(v) {
-            // Two shortest decimals may be equally close: ryu takes the
-            // even last digit, std (and so every CSV before) the upper one.
+            // Two shortest decimals may be equally close: ryu and zmij may
+            // take the even last digit, std (and so every CSV before) the
+            // upper one.
             use std::io::Write;
             let _ = if (1e-3..1e7).contains(&a) {
                 write!(self.line, "{v}")
@@ -215,18 +235,19 @@ impl RowWriter {
             };
             return;
         }
-        // Where ryu lays a number out as format_real does (it writes
-        // decimals for 1e-5 <= |v| < 1e16, `1.5e-7` outside), its text is
-        // taken as it is, less the ".0" of whole numbers.
+        // Where zmij lays a number out as format_real does (decimals for
+        // 1e-3 <= |v| < 1e7, `1.5e-7` below 1e-5), its text is taken as it
+        // is, less the ".0" of whole numbers; elsewhere (`1e+16` for 1e16)
+        // its digits are laid out again.
         if (1e-3..1e7).contains(&a) {
-            let text = self.ryu.format_finite(v).as_bytes();
+            let text = self.digits.format_finite(v).as_bytes();
             let text = text.strip_suffix(b".0").unwrap_or(text);
             self.line.extend_from_slice(text);
-        } else if !(1e-5..1e16).contains(&a) {
+        } else if a < 1e-5 {
             self.line
-                .extend_from_slice(self.ryu.format_finite(v).as_bytes());
+                .extend_from_slice(self.digits.format_finite(v).as_bytes());
         } else {
-            Decimal::of(v, &mut self.ryu).write(&mut self.line);
+            Decimal::of(v, &mut self.digits).write(&mut self.line);
         }
     }
 
@@ -238,7 +259,7 @@ impl RowWriter {
             self.line.extend_from_slice(text);
             return;
         }
-        match Decimal::of(t, &mut self.ryu).rounded(13) {
+        match Decimal::of(t, &mut self.digits).rounded(13) {
             Some(d) => d.write(&mut self.line),
             None => {
                 // A tie in the shown digits: the exact binary value decides.
@@ -255,22 +276,20 @@ impl RowWriter {
             Value::Integer(x) => x as u64,
             Value::Boolean(b) => b as u64,
         };
-        if self.last.len() <= column {
-            self.last.resize(
-                column + 1,
-                (
-                    u64::MAX,
-                    Text {
-                        bytes: [0; 32],
-                        len: 0,
-                    },
-                ),
-            );
+        if self.held.len() <= column {
+            let none = Held {
+                bits: 0,
+                len: 0,
+                text: [0; HELD],
+            };
+            self.held.resize(column + 1, none);
         }
-        let (last_bits, text) = &self.last[column];
-        if *last_bits == bits && text.len > 0 {
-            self.line
-                .extend_from_slice(&text.bytes[..text.len as usize]);
+        let held = &self.held[column];
+        if held.len > 0 && held.bits == bits {
+            // A copy of constant length (no memcpy call), cut to the text.
+            let at = self.line.len();
+            self.line.extend_from_slice(&held.text);
+            self.line.truncate(at + held.len as usize);
             return;
         }
         let start = self.line.len();
@@ -282,13 +301,15 @@ impl RowWriter {
             Value::Boolean(b) => self.line.push(if b { b'1' } else { b'0' }),
         }
         let written = &self.line[start..];
-        let mut text = Text {
-            bytes: [0; 32],
-            len: written.len().min(32) as u8,
-        };
-        text.bytes[..text.len as usize].copy_from_slice(&written[..text.len as usize]);
+        let held = &mut self.held[column];
         // NaN's bits may repeat with another payload: fine, the text is NaN.
-        self.last[column] = (if written.len() <= 32 { bits } else { u64::MAX }, text);
+        if written.len() <= HELD {
+            held.text[..written.len()].copy_from_slice(written);
+            held.len = written.len() as u8;
+            held.bits = bits;
+        } else {
+            held.len = 0;
+        }
     }
 }
 
@@ -394,6 +415,14 @@ mod tests {
         // Carries through the rounding: 0.99999999999999994 -> 1.
         assert_eq!(time(0.999_999_999_999_999_9), "1");
         assert_eq!(time(9_999_999.999_999_999), old_time(9_999_999.999_999_999));
+    }
+
+    #[test]
+    fn integer_floor_of_log10_of_powers_of_two() {
+        for x in -1200i32..1200 {
+            let float = (x as f64 * std::f64::consts::LOG10_2).floor() as i32;
+            assert_eq!((x * 78913).div_euclid(1 << 18), float, "2^{x}");
+        }
     }
 
     #[test]

@@ -71,13 +71,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         &probes,
         inputs.as_ref(),
         &mut |time, values| {
-            row.line.clear();
-            row.time(time);
-            for (column, v) in values.iter().enumerate() {
-                row.line.push(b',');
-                row.value(column, v);
-            }
-            row.line.push(b'\n');
+            row.row(time, values);
             out.write_all(&row.line)?;
             rows += 1;
             Ok(())
