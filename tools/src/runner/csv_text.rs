@@ -191,7 +191,16 @@ pub struct RowWriter {
     /// Per column: the last value and its text (a signal that holds its
     /// value is copied, not formatted again).
     held: Vec<Held>,
+    /// floor(log10 |t|) of the last time written: the next is most likely
+    /// of the same decade.
+    time_exponent: Option<i32>,
 }
+
+/// 10^0 ..= 10^22, every one exact in a double.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
 
 /// Longer than any formatted number (`-2.2250738585072014e-308`: 24).
 const HELD: usize = 32;
@@ -259,6 +268,10 @@ impl RowWriter {
             self.line.extend_from_slice(text);
             return;
         }
+        if let Some(d) = self.time_by_scaling(t) {
+            d.write(&mut self.line);
+            return;
+        }
         match Decimal::of(t, &mut self.digits).rounded(13) {
             Some(d) => d.write(&mut self.line),
             None => {
@@ -267,6 +280,56 @@ impl RowWriter {
                 self.real(shown);
             }
         }
+    }
+
+    /// A finite, non-zero `t` rounded to 13 significant digits from one
+    /// scaling, |t| 10^k in [1e12, 1e13) with an exact power of ten: the
+    /// scaled value is within half an ulp (2^-10) of the exact product, so its nearest
+    /// integer is the exact value's unless the fraction is near one half
+    /// (None then, and for |t| outside 1e-10 ..= 1e12, where the power of
+    /// ten is not exact: `time` formats those digits the long way).
+    fn time_by_scaling(&mut self, t: f64) -> Option<Decimal> {
+        let a = t.abs();
+        let mut e = match self.time_exponent {
+            Some(e) => e,
+            None => a.log10().floor() as i32,
+        };
+        for _ in 0..3 {
+            let k = 12 - e;
+            let q = match usize::try_from(k) {
+                Ok(k) if k < POW10.len() => a * POW10[k],
+                Err(_) if -k < POW10.len() as i32 => a / POW10[(-k) as usize],
+                _ => return None,
+            };
+            if q < 1e12 {
+                e -= 1;
+                continue;
+            }
+            if q >= 1e13 {
+                e += 1;
+                continue;
+            }
+            self.time_exponent = Some(e);
+            if (q - q.trunc() - 0.5).abs() < 0.01 || q.round() >= 1e13 {
+                return None;
+            }
+            let mut m = q.round() as u64;
+            while m % 10 == 0 {
+                m /= 10;
+            }
+            let mut d = Decimal {
+                negative: t < 0.0,
+                digits: [0; 24],
+                len: 0,
+                exponent: e + 1,
+            };
+            let mut text = itoa::Buffer::new();
+            let text = text.format(m).as_bytes();
+            d.digits[..text.len()].copy_from_slice(text);
+            d.len = text.len();
+            return Some(d);
+        }
+        None
     }
 
     /// Column `column`'s value.
@@ -411,6 +474,27 @@ mod tests {
         for _ in 0..100_000 {
             let t: f64 = rng.random_range(0.0..1e3) * 10f64.powi(rng.random_range(-6..4));
             assert_eq!(time(t), old_time(t), "{t:e}");
+        }
+        // One writer for a whole column, as a run uses it: the decade of
+        // the last time is reused, across decades up and down.
+        let mut w = RowWriter::default();
+        for (start, h, n) in [
+            (0.0, 1e-4, 200_000),
+            (0.0, 7e-6, 20_000),
+            (-2.0, 3e-3, 2_000),
+        ] {
+            for k in 0..n {
+                let t = start + k as f64 * h;
+                w.line.clear();
+                w.time(t);
+                assert_eq!(std::str::from_utf8(&w.line).unwrap(), old_time(t), "{t:e}");
+            }
+        }
+        for _ in 0..100_000 {
+            let t: f64 = rng.random_range(-1e3..1e3) * 10f64.powi(rng.random_range(-12..14));
+            w.line.clear();
+            w.time(t);
+            assert_eq!(std::str::from_utf8(&w.line).unwrap(), old_time(t), "{t:e}");
         }
         // Carries through the rounding: 0.99999999999999994 -> 1.
         assert_eq!(time(0.999_999_999_999_999_9), "1");

@@ -2,6 +2,7 @@
 //! importer. Every call that fails becomes an error naming the instance,
 //! its model, the FMI function, the time, and what the FMU logged.
 
+use std::io::Read;
 use std::rc::Rc;
 
 use anyhow::{anyhow, bail, Context, Result};
@@ -26,16 +27,11 @@ pub struct Fmu {
 impl Fmu {
     /// Import an FMU from its bytes; `origin` names it in errors.
     pub fn load(bytes: Vec<u8>, origin: &str) -> Result<Rc<Fmu>> {
-        let bytes = host_binaries_only(bytes).with_context(|| origin.to_string())?;
-        let (import, unpacked) = interrupt::creating(
-            || fmi::import::new::<_, Fmi2Import>(std::io::Cursor::new(bytes)),
-            |i| i.archive_path(),
-        )
-        .map_err(|e| anyhow!("cannot import {origin}: {e}"))?;
-        let path = import.archive_path().join("modelDescription.xml");
-        let xml = std::fs::read_to_string(&path)
-            .with_context(|| format!("{origin}: cannot read modelDescription.xml"))?;
+        let ((dir, xml), unpacked) = interrupt::creating(|| unpack(&bytes), |(dir, _)| dir.path())
+            .with_context(|| format!("cannot import {origin}"))?;
         let info = ModelInfo::parse(&xml).with_context(|| origin.to_string())?;
+        let import =
+            Fmi2Import::new(dir, &xml).map_err(|e| anyhow!("cannot import {origin}: {e}"))?;
         if import.model_description().co_simulation.is_none() {
             bail!("{origin} does not support FMI 2.0 Co-Simulation");
         }
@@ -56,25 +52,62 @@ const HOST_PLATFORM: &str = if cfg!(target_os = "windows") {
     "binaries/linux64/"
 };
 
-/// The archive without other platforms' binaries, which the importer would
-/// otherwise unpack for every FMU a sweep thread loads (a three-platform
-/// archive took 25-31 ms to load instead of 11-18). Entries are copied
-/// compressed as they are; an archive with one platform is returned as is.
-fn host_binaries_only(bytes: Vec<u8>) -> Result<Vec<u8>> {
-    let mut zip =
-        zip::ZipArchive::new(std::io::Cursor::new(&bytes[..])).context("not a zip archive")?;
-    let foreign = |name: &str| name.starts_with("binaries/") && !name.starts_with(HOST_PLATFORM);
-    if !zip.file_names().any(|n| foreign(n) && !n.ends_with('/')) {
-        return Ok(bytes);
-    }
-    let mut out = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+/// What an instance may use: the model description, this platform's
+/// binaries and the resources. Documentation, sources and other platforms'
+/// binaries stay in the archive (a three-platform archive took 25-31 ms to
+/// load when everything was unpacked, instead of 11-18).
+fn needed(name: &str) -> bool {
+    name == "modelDescription.xml"
+        || name.starts_with(HOST_PLATFORM)
+        || name.starts_with("resources/")
+}
+
+/// The needed entries of an FMU archive unpacked into a new temporary
+/// folder (prefix "fmi-rs", as the importer names its own), and the text
+/// of its modelDescription.xml, read once from the archive.
+fn unpack(bytes: &[u8]) -> Result<(tempfile::TempDir, String)> {
+    let mut zip = zip::ZipArchive::new(std::io::Cursor::new(bytes)).context("not a zip archive")?;
+    let dir = tempfile::Builder::new()
+        .prefix("fmi-rs")
+        .tempdir()
+        .context("cannot create a temporary folder")?;
+    let mut xml = None;
     for i in 0..zip.len() {
-        let entry = zip.by_index_raw(i)?;
-        if !foreign(entry.name()) {
-            out.raw_copy_file(entry)?;
+        let mut entry = zip.by_index(i)?;
+        if !needed(entry.name()) {
+            continue;
+        }
+        let Some(relative) = entry.enclosed_name() else {
+            bail!("the archive's entry {:?} points outside it", entry.name());
+        };
+        let path = dir.path().join(relative);
+        if entry.is_dir() {
+            std::fs::create_dir_all(&path)?;
+            continue;
+        }
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent)?;
+        }
+        let what = || format!("cannot unpack {}", entry_name(&path, dir.path()));
+        if entry.name() == "modelDescription.xml" {
+            let mut text = String::new();
+            entry
+                .read_to_string(&mut text)
+                .context("cannot read modelDescription.xml")?;
+            std::fs::write(&path, &text).with_context(what)?;
+            xml = Some(text);
+        } else {
+            let mut file = std::fs::File::create(&path).with_context(what)?;
+            std::io::copy(&mut entry, &mut file).with_context(what)?;
         }
     }
-    Ok(out.finish()?.into_inner())
+    let xml = xml.ok_or_else(|| anyhow!("the archive has no modelDescription.xml"))?;
+    Ok((dir, xml))
+}
+
+/// `path` relative to the unpacked folder, for errors.
+fn entry_name(path: &std::path::Path, dir: &std::path::Path) -> String {
+    path.strip_prefix(dir).unwrap_or(path).display().to_string()
 }
 
 pub struct Slave {
