@@ -3,8 +3,10 @@ process (start, unzip, load, initialise, step, write the CSV to a pipe)
 per step, divided by what a minimal C master (stepbench.c: every FMU's
 fmi2DoStep and the connections' fmi2GetReal/fmi2SetReal, nothing recorded)
 spends per step on the same FMUs, parameter values and connections: its
-steps alone (the doStep cost) and its whole process (with the FMUs'
-instantiation and initialisation, where the controllers tune). All in CPU
+steps alone (the doStep cost), its whole process (with the FMUs'
+instantiation and initialisation, where the controllers tune), and its
+steps with the recorded outputs read by fmi2GetReal after each step (the
+FMU's own work of handing out what `run` records). All in CPU
 time (user + system), which other jobs on a shared machine disturb far
 less than wall time.
 
@@ -72,7 +74,7 @@ def ssv_parameters(root: ET.Element, component: str):
 
 
 def plan_of_ssp(ssp: Path, tmp: Path) -> tuple[list[str], list[str]]:
-    """stepbench plan lines (without steps) and every output as component.variable."""
+    """stepbench plan lines (without steps) and every output: (component.variable, its read line)."""
     lines, outputs, index = [], [], {}
     with zipfile.ZipFile(ssp) as z:
         ssd = ET.fromstring(z.read("SystemStructure.ssd"))
@@ -84,7 +86,7 @@ def plan_of_ssp(ssp: Path, tmp: Path) -> tuple[list[str], list[str]]:
             lines.append(f"fmu {name} {lib} {guid} file://{tmp / name / 'resources'}")
             index[name] = i
             infos.append(vars_)
-            outputs += [f"{name}.{o}" for o in outs]
+            outputs += [(f"{name}.{o}", f"read {i} {vars_[o][1]}") for o in outs]
         for i, c in enumerate(comps):
             for binding in c.iter(f"{SSD}ParameterBinding"):
                 src = binding.get("source")
@@ -107,7 +109,8 @@ def plan_of_ssp(ssp: Path, tmp: Path) -> tuple[list[str], list[str]]:
 
 def plan_of_actuator(fmu: Path, tmp: Path) -> tuple[list[str], list[str]]:
     lib, guid, vars_, outputs = unpack_fmu(fmu.read_bytes(), tmp / "plant")
-    return [f"fmu plant {lib} {guid} file://{tmp / 'plant' / 'resources'}"], outputs
+    reads = [(o, f"read 0 {vars_[o][1]}") for o in outputs]
+    return [f"fmu plant {lib} {guid} file://{tmp / 'plant' / 'resources'}"], reads
 
 
 def median_cpu(cmd: list[str], repeat: int) -> float:
@@ -143,37 +146,53 @@ def main() -> int:
     ssp, fmu = DIST / "HydraulicForceLoop.ssp", DIST / "HydraulicActuator.fmu"
     loop_plan, loop_outputs = plan_of_ssp(ssp, tmp / "loop")
     act_plan, act_outputs = plan_of_actuator(fmu, tmp / "actuator")
+    def reading(outputs, names=None):
+        return [line for o, line in outputs if names is None or o in names]
+
+    # (name, plan, run's target, run's options, the recorded outputs' read lines)
     cases = [
-        (f"HydraulicForceLoop, every output ({len(loop_outputs)})", loop_plan, [ssp], []),
-        ("HydraulicForceLoop, plant.force", loop_plan, [ssp], ["--record", "plant.force"]),
-        (f"HydraulicActuator, every output ({len(act_outputs)})", act_plan, [fmu], []),
-        ("HydraulicActuator, force", act_plan, [fmu], ["--record", "force"]),
+        (f"HydraulicForceLoop, every output ({len(loop_outputs)})", loop_plan, [ssp], [],
+         reading(loop_outputs)),
+        ("HydraulicForceLoop, plant.force", loop_plan, [ssp], ["--record", "plant.force"],
+         reading(loop_outputs, {"plant.force"})),
+        (f"HydraulicActuator, every output ({len(act_outputs)})", act_plan, [fmu], [],
+         reading(act_outputs)),
+        ("HydraulicActuator, force", act_plan, [fmu], ["--record", "force"],
+         reading(act_outputs, {"force"})),
     ]
-    c_cost = {}
-    for name, plan, _, _ in cases:
+
+    def c_steps(plan: list[str]) -> tuple[float, float]:
+        """The C master's CPU time a step: its steps, and its whole process."""
+        path = tmp / f"plan-{len(list(tmp.glob('plan-*')))}.txt"
+        path.write_text("\n".join([f"steps {args.steps}", f"step {STEP!r}", f"stop {stop!r}"] + plan) + "\n")
+        ns = []
+        for _ in range(args.repeat):
+            out = subprocess.run([bench, path], check=True, capture_output=True, text=True).stdout.split()
+            ns.append(float(out[3]))
+        whole = median_cpu([str(bench), str(path)], args.repeat) / args.steps
+        return statistics.median(ns) * 1e-9, whole
+
+    c_cost, c_read = {}, {}
+    for name, plan, _, _, reads in cases:
         if id(plan) not in c_cost:
-            path = tmp / f"plan-{len(c_cost)}.txt"
-            path.write_text("\n".join([f"steps {args.steps}", f"step {STEP!r}", f"stop {stop!r}"] + plan) + "\n")
-            ns = []
-            for _ in range(args.repeat):
-                out = subprocess.run([bench, path], check=True, capture_output=True, text=True).stdout.split()
-                ns.append(float(out[3]))
-            whole = median_cpu([str(bench), str(path)], args.repeat) / args.steps
-            c_cost[id(plan)] = (statistics.median(ns) * 1e-9, whole)
+            c_cost[id(plan)] = c_steps(plan)
+        c_read[name] = c_steps(plan + reads)[0]
     print(f"{args.steps} steps of {STEP} s, CPU time, medians of {args.repeat} runs; "
           "C master = every fmi2DoStep + connections, nothing recorded")
     for runner in runners:
         print(f"\nrunner {runner}")
         split = []
-        print("| case | run, whole process | C master, steps | ratio | C master, whole process | ratio |")
-        print("|---|---:|---:|---:|---:|---:|")
-        for name, plan, target, extra in cases:
+        print("| case | run, whole process | C master, steps | ratio | C master, whole process | ratio "
+              "| C master, steps + reading the outputs | ratio |")
+        print("|---|---:|---:|---:|---:|---:|---:|---:|")
+        for name, plan, target, extra, _ in cases:
             cmd = [str(runner), "run", str(target[0]), *map(str, target[1:]),
                    "--stop", repr(stop), "--step", repr(STEP), *extra]
             wall = median_cpu(cmd, args.repeat) / args.steps
             c, c_whole = c_cost[id(plan)]
+            r = c_read[name]
             print(f"| {name} | {wall * 1e6:.2f} µs | {c * 1e6:.2f} µs | {wall / c:.2f} "
-                  f"| {c_whole * 1e6:.2f} µs | {wall / c_whole:.2f} |")
+                  f"| {c_whole * 1e6:.2f} µs | {wall / c_whole:.2f} | {r * 1e6:.2f} µs | {wall / r:.2f} |")
             one = cmd[:cmd.index("--stop") + 1] + [repr(STEP)] + cmd[cmd.index("--stop") + 2:]
             fixed = median_cpu(one, args.repeat)
             split.append(f"{name}: fixed {fixed * 1e3:.1f} ms, then {(wall * args.steps - fixed) / args.steps * 1e6:.2f} µs a step")

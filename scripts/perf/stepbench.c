@@ -1,6 +1,8 @@
 /* The FMUs' own compute for a fixed-step run, as a minimal C master
  * measures it: every FMU's fmi2DoStep, then each connection's
- * fmi2GetReal/fmi2SetReal, nothing recorded. scripts/perf/run_overhead.py
+ * fmi2GetReal/fmi2SetReal, nothing recorded (or, with `read` items, the
+ * recorded outputs read by one fmi2GetReal per FMU after every step, as
+ * the runner reads them, and not written anywhere). scripts/perf/run_overhead.py
  * writes the plan (which binaries, parameter values, connections) and
  * compares this with the whole `actuator-fmus run` process.
  *
@@ -14,6 +16,7 @@
  *   fmu NAME LIBRARY GUID RESOURCE_URI
  *   real I VR VALUE | integer I VR VALUE | boolean I VR VALUE   (before init)
  *   link FROM_I FROM_VR TO_I TO_VR                               (Real)
+ *   read I VR                                         (a Real output, read)
  */
 #include <dlfcn.h>
 #include <stdarg.h>
@@ -97,6 +100,10 @@ int main(int argc, char **argv) {
     Fmu fmus[MAX];
     int n = 0, links = 0;
     unsigned from_i[MAX_LINKS], from_vr[MAX_LINKS], to_i[MAX_LINKS], to_vr[MAX_LINKS];
+    /* Per FMU: the value references of its outputs read after each step. */
+    unsigned read_vr[MAX][MAX_LINKS];
+    int reads[MAX] = {0};
+    double read_values[MAX_LINKS];
     long steps = 0;
     double h = 0, stop = 0;
     char kind[32];
@@ -150,6 +157,10 @@ int main(int argc, char **argv) {
                       : 3,
                   "link");
             links++;
+        } else if (!strcmp(kind, "read")) {
+            unsigned i, vr;
+            check(fscanf(plan, "%u %u", &i, &vr) == 2 && i < MAX && reads[i] < MAX_LINKS ? 0 : 3, "read");
+            read_vr[i][reads[i]++] = vr;
         } else {
             fprintf(stderr, "stepbench: unknown plan item %s\n", kind);
             return 2;
@@ -170,6 +181,8 @@ int main(int argc, char **argv) {
             fmus[from_i[k]].get_real(fmus[from_i[k]].c, &from_vr[k], 1, &v);
             fmus[to_i[k]].set_real(fmus[to_i[k]].c, &to_vr[k], 1, &v);
         }
+        for (int i = 0; i < n; i++)
+            if (reads[i]) check(fmus[i].get_real(fmus[i].c, read_vr[i], reads[i], read_values), "fmi2GetReal");
     }
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t1);
     double ns = (t1.tv_sec - t0.tv_sec) * 1e9 + (t1.tv_nsec - t0.tv_nsec);

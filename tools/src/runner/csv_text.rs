@@ -310,10 +310,16 @@ impl RowWriter {
                 continue;
             }
             self.time_exponent = Some(e);
-            if (q - q.trunc() - 0.5).abs() < 0.01 || q.round() >= 1e13 {
+            // Integer conversions, not libm's trunc and round (calls on
+            // baseline x86-64); q < 2^44, so q + 0.5 is exact.
+            let whole = q as u64;
+            if (q - whole as f64 - 0.5).abs() < 0.01 {
                 return None;
             }
-            let mut m = q.round() as u64;
+            let mut m = (q + 0.5) as u64;
+            if m >= 10_000_000_000_000 {
+                return None;
+            }
             while m % 10 == 0 {
                 m /= 10;
             }
