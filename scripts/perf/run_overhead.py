@@ -18,9 +18,11 @@ by default.
     .venv/bin/python scripts/perf/run_overhead.py [--runner BIN ...] [--steps N] [--repeat R]
 
 Prints one table per runner binary: whole run per step, the C master's
-steps and whole process per step, and the run's ratios to them (target: at
-most 2); then the run's split into a fixed cost (the same run with one
-step) and the cost of a step beyond it. Medians of --repeat runs (default 5).
+steps, whole process, and steps with the outputs read, per step, and the
+run's ratios to them (target: at most 2 to the steps); then the run's
+split into a fixed cost (the same run with one step) and the cost of a
+step beyond it. Each of --repeat rounds (default 5) runs everything once,
+one after the other; the ratios are medians of each round's own ratios.
 """
 
 from __future__ import annotations
@@ -161,41 +163,58 @@ def main() -> int:
          reading(act_outputs, {"force"})),
     ]
 
-    def c_steps(plan: list[str]) -> tuple[float, float]:
-        """The C master's CPU time a step: its steps, and its whole process."""
+    def plan_file(plan: list[str]) -> Path:
         path = tmp / f"plan-{len(list(tmp.glob('plan-*')))}.txt"
         path.write_text("\n".join([f"steps {args.steps}", f"step {STEP!r}", f"stop {stop!r}"] + plan) + "\n")
-        ns = []
-        for _ in range(args.repeat):
-            out = subprocess.run([bench, path], check=True, capture_output=True, text=True).stdout.split()
-            ns.append(float(out[3]))
-        whole = median_cpu([str(bench), str(path)], args.repeat) / args.steps
-        return statistics.median(ns) * 1e-9, whole
+        return path
 
-    c_cost, c_read = {}, {}
-    for name, plan, _, _, reads in cases:
-        if id(plan) not in c_cost:
-            c_cost[id(plan)] = c_steps(plan)
-        c_read[name] = c_steps(plan + reads)[0]
-    print(f"{args.steps} steps of {STEP} s, CPU time, medians of {args.repeat} runs; "
+    def c_steps(path: Path) -> float:
+        """The C master's CPU time a step in its step loop."""
+        out = subprocess.run([bench, path], check=True, capture_output=True, text=True).stdout.split()
+        return float(out[3]) * 1e-9
+
+    def run_cmd(runner: Path, target: list[Path], extra: list[str], until: float) -> list[str]:
+        return [str(runner), "run", str(target[0]), *map(str, target[1:]),
+                "--stop", repr(until), "--step", repr(STEP), *extra]
+
+    # Every round measures the C master and each runner one after the
+    # other, and the ratios are taken within a round: the load of a shared
+    # machine changes over minutes, and a ratio of two numbers measured
+    # minutes apart would mostly show that change.
+    print(f"{args.steps} steps of {STEP} s, CPU time, {args.repeat} rounds, medians; "
           "C master = every fmi2DoStep + connections, nothing recorded")
-    for runner in runners:
+    results = {}
+    for name, plan, target, extra, reads in cases:
+        plain, read = plan_file(plan), plan_file(plan + reads)
+        rounds = []
+        for _ in range(args.repeat):
+            c = c_steps(plain)
+            c_whole = median_cpu([str(bench), str(plain)], 1) / args.steps
+            c_read = c_steps(read)
+            runs = []
+            for runner in runners:
+                whole = median_cpu(run_cmd(runner, target, extra, stop), 1)
+                fixed = median_cpu(run_cmd(runner, target, extra, STEP), 1)
+                runs.append((whole / args.steps, fixed))
+            rounds.append((c, c_whole, c_read, runs))
+        results[name] = rounds
+    med = statistics.median
+    for k, runner in enumerate(runners):
         print(f"\nrunner {runner}")
         split = []
         print("| case | run, whole process | C master, steps | ratio | C master, whole process | ratio "
               "| C master, steps + reading the outputs | ratio |")
         print("|---|---:|---:|---:|---:|---:|---:|---:|")
-        for name, plan, target, extra, _ in cases:
-            cmd = [str(runner), "run", str(target[0]), *map(str, target[1:]),
-                   "--stop", repr(stop), "--step", repr(STEP), *extra]
-            wall = median_cpu(cmd, args.repeat) / args.steps
-            c, c_whole = c_cost[id(plan)]
-            r = c_read[name]
-            print(f"| {name} | {wall * 1e6:.2f} µs | {c * 1e6:.2f} µs | {wall / c:.2f} "
-                  f"| {c_whole * 1e6:.2f} µs | {wall / c_whole:.2f} | {r * 1e6:.2f} µs | {wall / r:.2f} |")
-            one = cmd[:cmd.index("--stop") + 1] + [repr(STEP)] + cmd[cmd.index("--stop") + 2:]
-            fixed = median_cpu(one, args.repeat)
-            split.append(f"{name}: fixed {fixed * 1e3:.1f} ms, then {(wall * args.steps - fixed) / args.steps * 1e6:.2f} µs a step")
+        for name, rounds in results.items():
+            run = [r[3][k][0] for r in rounds]
+            cells = [f"{med(run) * 1e6:.2f} µs"]
+            for j in range(3):
+                cells += [f"{med(r[j] for r in rounds) * 1e6:.2f} µs",
+                          f"{med(r[3][k][0] / r[j] for r in rounds):.2f}"]
+            print(f"| {name} | " + " | ".join(cells) + " |")
+            fixed = med(r[3][k][1] for r in rounds)
+            per_step = med((r[3][k][0] * args.steps - r[3][k][1]) / args.steps for r in rounds)
+            split.append(f"{name}: fixed {fixed * 1e3:.1f} ms, then {per_step * 1e6:.2f} µs a step")
         print("\n".join(["", *split]))
     return 0
 
