@@ -207,16 +207,22 @@ const HELD: usize = 32;
 
 #[derive(Clone, Copy)]
 struct Held {
+    /// The value whose text is kept.
     bits: u64,
-    /// 0: nothing held yet.
+    /// 0: no text kept.
     len: u8,
     text: [u8; HELD],
+    /// The column's last value, and whether there was one: a text is kept
+    /// only once a value repeats (a signal that changes every row is not
+    /// copied for nothing).
+    last: u64,
+    seen: bool,
 }
 
 impl RowWriter {
-    /// One line: the time, then each value after a comma, and a newline.
+    /// Appends one line: the time, then each value after a comma, and a
+    /// newline.
     pub fn row(&mut self, time: f64, values: &[Value]) {
-        self.line.clear();
         self.time(time);
         for (column, v) in values.iter().enumerate() {
             self.line.push(b',');
@@ -350,10 +356,13 @@ impl RowWriter {
                 bits: 0,
                 len: 0,
                 text: [0; HELD],
+                last: 0,
+                seen: false,
             };
             self.held.resize(column + 1, none);
         }
         let held = &self.held[column];
+        let repeated = held.seen && held.last == bits;
         if held.len > 0 && held.bits == bits {
             // A copy of constant length (no memcpy call), cut to the text.
             let at = self.line.len();
@@ -372,13 +381,13 @@ impl RowWriter {
         let written = &self.line[start..];
         let held = &mut self.held[column];
         // NaN's bits may repeat with another payload: fine, the text is NaN.
-        if written.len() <= HELD {
+        if repeated && written.len() <= HELD {
             held.text[..written.len()].copy_from_slice(written);
             held.len = written.len() as u8;
             held.bits = bits;
-        } else {
-            held.len = 0;
         }
+        held.last = bits;
+        held.seen = true;
     }
 }
 
@@ -527,7 +536,11 @@ mod tests {
     #[test]
     fn a_held_value_is_written_as_before() {
         let mut w = RowWriter::default();
-        for v in [0.25, 0.25, -3.5e-9, -3.5e-9, 0.25, 1e300, 1e300] {
+        // Held once, held long, changing, back to an old value.
+        for v in [
+            0.25, 0.25, -3.5e-9, -3.5e-9, -3.5e-9, 0.25, 0.25, 1e300, 1e300, 1e300, 7.0, 0.25,
+            -3.5e-9,
+        ] {
             w.line.clear();
             w.value(0, &Value::Real(v));
             assert_eq!(

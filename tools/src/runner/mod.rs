@@ -65,18 +65,29 @@ pub fn run(args: &RunArgs) -> Result<()> {
     writeln!(out, "{}", header.join(","))?;
     let mut row = csv_text::RowWriter::default();
     let mut rows = 0;
-    let steps = master::run_steps(
+    // Rows are formatted into one buffer and written 64 kB at a time,
+    // past the output's own buffer (one copy less of every row).
+    const BATCH: usize = 1 << 16;
+    let result = master::run_steps(
         &mut sys,
         &plan,
         &probes,
         inputs.as_ref(),
         &mut |time, values| {
             row.row(time, values);
-            out.write_all(&row.line)?;
+            if row.line.len() >= BATCH {
+                out.write_all(&row.line)?;
+                row.line.clear();
+            }
             rows += 1;
             Ok(())
         },
-    )?;
+    );
+    // The rows so far also when the run failed, as a buffered writer
+    // would have written them.
+    let last_rows = out.write_all(&row.line);
+    let steps = result?;
+    last_rows?;
     out.finish()?;
     let stats = master::Stats {
         steps,
