@@ -1,8 +1,8 @@
 //! The CSV text of `run`, written straight into a reused byte buffer: the
 //! same text as `fmi2_export::format_real` (shortest round-trip digits,
 //! plain between 1e-3 and 1e7, exponent form outside), from `zmij`'s
-//! digits (the same shortest digits as `ryu`, computed faster) without a
-//! String per value; times rounded to 13 significant digits as
+//! digits (shortest round-trip, as std's: the tests below compare the text)
+//! without a String per value; times rounded to 13 significant digits as
 //! `format!("{t:.12e}")` did, without formatting and parsing them.
 
 use super::values::Value;
