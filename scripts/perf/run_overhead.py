@@ -3,8 +3,10 @@ process (start, unzip, load, initialise, step, write the CSV to a pipe)
 per step, divided by what a minimal C master (stepbench.c: every FMU's
 fmi2DoStep and the connections' fmi2GetReal/fmi2SetReal, nothing recorded)
 spends per step on the same FMUs, parameter values and connections: its
-steps alone (the doStep cost) and its whole process (with the FMUs'
-instantiation and initialisation, where the controllers tune). All in CPU
+steps alone (the doStep cost), its whole process (with the FMUs'
+instantiation and initialisation, where the controllers tune), and its
+steps with the recorded outputs read by fmi2GetReal after each step (the
+FMU's own work of handing out what `run` records). All in CPU
 time (user + system), which other jobs on a shared machine disturb far
 less than wall time.
 
@@ -16,9 +18,11 @@ by default.
     .venv/bin/python scripts/perf/run_overhead.py [--runner BIN ...] [--steps N] [--repeat R]
 
 Prints one table per runner binary: whole run per step, the C master's
-steps and whole process per step, and the run's ratios to them (target: at
-most 2); then the run's split into a fixed cost (the same run with one
-step) and the cost of a step beyond it. Medians of --repeat runs (default 5).
+steps, whole process, and steps with the outputs read, per step, and the
+run's ratios to them (target: at most 2 to the steps); then the run's
+split into a fixed cost (the same run with one step) and the cost of a
+step beyond it. Each of --repeat rounds (default 5) runs everything once,
+one after the other; the ratios are medians of each round's own ratios.
 """
 
 from __future__ import annotations
@@ -72,7 +76,7 @@ def ssv_parameters(root: ET.Element, component: str):
 
 
 def plan_of_ssp(ssp: Path, tmp: Path) -> tuple[list[str], list[str]]:
-    """stepbench plan lines (without steps) and every output as component.variable."""
+    """stepbench plan lines (without steps) and every output: (component.variable, its read line)."""
     lines, outputs, index = [], [], {}
     with zipfile.ZipFile(ssp) as z:
         ssd = ET.fromstring(z.read("SystemStructure.ssd"))
@@ -84,7 +88,7 @@ def plan_of_ssp(ssp: Path, tmp: Path) -> tuple[list[str], list[str]]:
             lines.append(f"fmu {name} {lib} {guid} file://{tmp / name / 'resources'}")
             index[name] = i
             infos.append(vars_)
-            outputs += [f"{name}.{o}" for o in outs]
+            outputs += [(f"{name}.{o}", f"read {i} {vars_[o][1]}") for o in outs]
         for i, c in enumerate(comps):
             for binding in c.iter(f"{SSD}ParameterBinding"):
                 src = binding.get("source")
@@ -107,7 +111,8 @@ def plan_of_ssp(ssp: Path, tmp: Path) -> tuple[list[str], list[str]]:
 
 def plan_of_actuator(fmu: Path, tmp: Path) -> tuple[list[str], list[str]]:
     lib, guid, vars_, outputs = unpack_fmu(fmu.read_bytes(), tmp / "plant")
-    return [f"fmu plant {lib} {guid} file://{tmp / 'plant' / 'resources'}"], outputs
+    reads = [(o, f"read 0 {vars_[o][1]}") for o in outputs]
+    return [f"fmu plant {lib} {guid} file://{tmp / 'plant' / 'resources'}"], reads
 
 
 def median_cpu(cmd: list[str], repeat: int) -> float:
@@ -143,40 +148,73 @@ def main() -> int:
     ssp, fmu = DIST / "HydraulicForceLoop.ssp", DIST / "HydraulicActuator.fmu"
     loop_plan, loop_outputs = plan_of_ssp(ssp, tmp / "loop")
     act_plan, act_outputs = plan_of_actuator(fmu, tmp / "actuator")
+    def reading(outputs, names=None):
+        return [line for o, line in outputs if names is None or o in names]
+
+    # (name, plan, run's target, run's options, the recorded outputs' read lines)
     cases = [
-        (f"HydraulicForceLoop, every output ({len(loop_outputs)})", loop_plan, [ssp], []),
-        ("HydraulicForceLoop, plant.force", loop_plan, [ssp], ["--record", "plant.force"]),
-        (f"HydraulicActuator, every output ({len(act_outputs)})", act_plan, [fmu], []),
-        ("HydraulicActuator, force", act_plan, [fmu], ["--record", "force"]),
+        (f"HydraulicForceLoop, every output ({len(loop_outputs)})", loop_plan, [ssp], [],
+         reading(loop_outputs)),
+        ("HydraulicForceLoop, plant.force", loop_plan, [ssp], ["--record", "plant.force"],
+         reading(loop_outputs, {"plant.force"})),
+        (f"HydraulicActuator, every output ({len(act_outputs)})", act_plan, [fmu], [],
+         reading(act_outputs)),
+        ("HydraulicActuator, force", act_plan, [fmu], ["--record", "force"],
+         reading(act_outputs, {"force"})),
     ]
-    c_cost = {}
-    for name, plan, _, _ in cases:
-        if id(plan) not in c_cost:
-            path = tmp / f"plan-{len(c_cost)}.txt"
-            path.write_text("\n".join([f"steps {args.steps}", f"step {STEP!r}", f"stop {stop!r}"] + plan) + "\n")
-            ns = []
-            for _ in range(args.repeat):
-                out = subprocess.run([bench, path], check=True, capture_output=True, text=True).stdout.split()
-                ns.append(float(out[3]))
-            whole = median_cpu([str(bench), str(path)], args.repeat) / args.steps
-            c_cost[id(plan)] = (statistics.median(ns) * 1e-9, whole)
-    print(f"{args.steps} steps of {STEP} s, CPU time, medians of {args.repeat} runs; "
+
+    def plan_file(plan: list[str]) -> Path:
+        path = tmp / f"plan-{len(list(tmp.glob('plan-*')))}.txt"
+        path.write_text("\n".join([f"steps {args.steps}", f"step {STEP!r}", f"stop {stop!r}"] + plan) + "\n")
+        return path
+
+    def c_steps(path: Path) -> float:
+        """The C master's CPU time a step in its step loop."""
+        out = subprocess.run([bench, path], check=True, capture_output=True, text=True).stdout.split()
+        return float(out[3]) * 1e-9
+
+    def run_cmd(runner: Path, target: list[Path], extra: list[str], until: float) -> list[str]:
+        return [str(runner), "run", str(target[0]), *map(str, target[1:]),
+                "--stop", repr(until), "--step", repr(STEP), *extra]
+
+    # Every round measures the C master and each runner one after the
+    # other, and the ratios are taken within a round: the load of a shared
+    # machine changes over minutes, and a ratio of two numbers measured
+    # minutes apart would mostly show that change.
+    print(f"{args.steps} steps of {STEP} s, CPU time, {args.repeat} rounds, medians; "
           "C master = every fmi2DoStep + connections, nothing recorded")
-    for runner in runners:
+    results = {}
+    for name, plan, target, extra, reads in cases:
+        plain, read = plan_file(plan), plan_file(plan + reads)
+        rounds = []
+        for _ in range(args.repeat):
+            c = c_steps(plain)
+            c_whole = median_cpu([str(bench), str(plain)], 1) / args.steps
+            c_read = c_steps(read)
+            runs = []
+            for runner in runners:
+                whole = median_cpu(run_cmd(runner, target, extra, stop), 1)
+                fixed = median_cpu(run_cmd(runner, target, extra, STEP), 1)
+                runs.append((whole / args.steps, fixed))
+            rounds.append((c, c_whole, c_read, runs))
+        results[name] = rounds
+    med = statistics.median
+    for k, runner in enumerate(runners):
         print(f"\nrunner {runner}")
         split = []
-        print("| case | run, whole process | C master, steps | ratio | C master, whole process | ratio |")
-        print("|---|---:|---:|---:|---:|---:|")
-        for name, plan, target, extra in cases:
-            cmd = [str(runner), "run", str(target[0]), *map(str, target[1:]),
-                   "--stop", repr(stop), "--step", repr(STEP), *extra]
-            wall = median_cpu(cmd, args.repeat) / args.steps
-            c, c_whole = c_cost[id(plan)]
-            print(f"| {name} | {wall * 1e6:.2f} µs | {c * 1e6:.2f} µs | {wall / c:.2f} "
-                  f"| {c_whole * 1e6:.2f} µs | {wall / c_whole:.2f} |")
-            one = cmd[:cmd.index("--stop") + 1] + [repr(STEP)] + cmd[cmd.index("--stop") + 2:]
-            fixed = median_cpu(one, args.repeat)
-            split.append(f"{name}: fixed {fixed * 1e3:.1f} ms, then {(wall * args.steps - fixed) / args.steps * 1e6:.2f} µs a step")
+        print("| case | run, whole process | C master, steps | ratio | C master, whole process | ratio "
+              "| C master, steps + reading the outputs | ratio |")
+        print("|---|---:|---:|---:|---:|---:|---:|---:|")
+        for name, rounds in results.items():
+            run = [r[3][k][0] for r in rounds]
+            cells = [f"{med(run) * 1e6:.2f} µs"]
+            for j in range(3):
+                cells += [f"{med(r[j] for r in rounds) * 1e6:.2f} µs",
+                          f"{med(r[3][k][0] / r[j] for r in rounds):.2f}"]
+            print(f"| {name} | " + " | ".join(cells) + " |")
+            fixed = med(r[3][k][1] for r in rounds)
+            per_step = med((r[3][k][0] * args.steps - r[3][k][1]) / args.steps for r in rounds)
+            split.append(f"{name}: fixed {fixed * 1e3:.1f} ms, then {per_step * 1e6:.2f} µs a step")
         print("\n".join(["", *split]))
     return 0
 
