@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Provenance, Variable};
 use crate::physics::power_unit::{Inputs, Parameters, State, OIL};
-use crate::solver::{self, StepControl, Tolerances};
+use crate::solver::{self, rosenbrock, StepControl, Tolerances};
 use crate::units::*;
 use crate::{real_out, real_var};
 
@@ -197,8 +197,9 @@ impl FmuModel for HydraulicPowerUnit {
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
         let tol = self.tolerances();
         let (p, u) = (&self.p, &self.u);
-        solver::integrate(
-            |_, s| p.derivatives(u, s),
+        rosenbrock::integrate(
+            |s| p.derivatives(u, s),
+            |s| p.stiff_diagonal(s),
             |s| p.project(s),
             time,
             time + step,

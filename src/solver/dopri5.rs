@@ -201,10 +201,10 @@ pub fn integrate<const N: usize>(
             state = y_new;
             k[0] = f(t, &state);
             ctl.accepted += 1;
-            let grow = step_size::grow(err, -0.2, 5.0);
             // A short final step to hit t1 says nothing about the step the dynamics allow.
+            // (The factor is computed only then: a power function saved.)
             if !last || h_try >= h * 0.5 {
-                h = h_try * grow;
+                h = h_try * step_size::grow(err, -0.2, 5.0);
             }
         } else {
             ctl.rejected += 1;

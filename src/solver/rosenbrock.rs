@@ -146,10 +146,10 @@ pub fn integrate<const N: usize>(
             ctl.accepted += 1;
             let max_grow = if rejected { 1.0 } else { 5.0 };
             rejected = false;
-            let grow = step_size::grow(err, -1.0 / 3.0, max_grow);
             // A short final step to hit t1 says nothing about the step the dynamics allow.
+            // (The factor is computed only then: a power function saved.)
             if !last || h_try >= h * 0.5 {
-                h = h_try * grow;
+                h = h_try * step_size::grow(err, -1.0 / 3.0, max_grow);
             }
         } else {
             ctl.rejected += 1;
