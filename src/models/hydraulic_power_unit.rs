@@ -1,18 +1,11 @@
 //! The HydraulicPowerUnit FMU: declaration of its variables and the
 //! integration of `physics::power_unit` over one communication step.
 //!
-//! Why Dormand–Prince on the pressure (the crate's `solver::integrate`)
-//! rather than the stored oil volume as the only state: the relief valve
-//! makes the equation nonlinear whichever variable is integrated, and with
-//! the stored volume as the state every stage would need the pressure back
-//! from V_line p/beta + V_oil(p), a Newton solve of several powf. The price
-//! is the jump of the accumulator's capacitance at the precharge: the error
-//! control rejects the steps that straddle it until their local error is
-//! within tolerance again, so accuracy holds across the kink
-//! (tests/hydraulic_power_unit.rs checks the oil balance through it), at
-//! the cost of some 25 internal steps once per crossing. The accumulator's
-//! oil rides along as a second state so that no stage needs a power
-//! function (physics::power_unit).
+//! Each step is solved piece by piece in closed form
+//! (`physics::power_unit`'s `advance`): exact while the relief valve is
+//! closed, across the precharge and at the -1 bar floor; with the valve
+//! open the capacitance is frozen over a piece that moves the pressure by
+//! at most sqrt(rtol) of itself. One power function per 0.1 ms step.
 
 use std::sync::LazyLock;
 
@@ -20,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::fmi2::{DefaultExperiment, Documentation, FmuModel, ModelError, Provenance, Variable};
 use crate::physics::power_unit::{Inputs, Parameters, State, OIL};
-use crate::solver::{self, rosenbrock, StepControl, Tolerances};
+use crate::solver;
 use crate::units::*;
 use crate::{real_out, real_var};
 
@@ -29,24 +22,12 @@ pub struct HydraulicPowerUnit {
     pub p: Parameters,
     pub u: Inputs,
     pub s: State,
-    pub solver: StepControl,
     /// Relative tolerance from fmi2SetupExperiment; 0 = the default.
     pub rtol: f64,
 }
 
 /// Default relative tolerance, also the DefaultExperiment's.
 pub const DEFAULT_RTOL: f64 = 1e-7;
-
-/// Integrator settings: relative 1e-7, absolute 1 Pa (1e-7 of 100 bar)
-/// and 1e-12 m3 of oil (1e-7 of 10 cm3).
-pub const TOLERANCES: Tolerances<2> = Tolerances {
-    rtol: DEFAULT_RTOL,
-    atol: [1.0, 1e-12],
-    max_step: 1e-3,
-    // A communication step needs a handful of steps; this many means the
-    // parameters make the line absurdly stiff (a huge relief gain).
-    max_steps: 100_000,
-};
 
 type U = HydraulicPowerUnit;
 
@@ -143,13 +124,6 @@ static VARIABLES: LazyLock<Vec<Variable<U>>> = LazyLock::new(|| {
     ]
 });
 
-impl HydraulicPowerUnit {
-    /// TOLERANCES scaled to the master's relative tolerance, if it gave one.
-    fn tolerances(&self) -> Tolerances<2> {
-        TOLERANCES.with_relative(self.rtol)
-    }
-}
-
 impl FmuModel for HydraulicPowerUnit {
     const GUID: &str = super::guids::HYDRAULIC_POWER_UNIT;
     const PROVENANCE: Provenance = super::PROVENANCE;
@@ -186,7 +160,6 @@ impl FmuModel for HydraulicPowerUnit {
 
     fn initialize(&mut self) -> Result<(), ModelError> {
         self.s = self.p.initial_state();
-        self.solver = StepControl::default();
         Ok(())
     }
 
@@ -194,19 +167,14 @@ impl FmuModel for HydraulicPowerUnit {
         self.rtol = solver::master_rtol(relative);
     }
 
-    fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
-        let tol = self.tolerances();
-        let (p, u) = (&self.p, &self.u);
-        rosenbrock::integrate(
-            |s| p.derivatives(u, s),
-            |s| p.stiff_diagonal(s),
-            |s| p.project(s),
-            time,
-            time + step,
-            &mut self.s,
-            &mut self.solver,
-            &tol,
-        )
-        .map_err(|e| ModelError::new(e.to_string()))
+    fn do_step(&mut self, _time: f64, step: f64) -> Result<(), ModelError> {
+        let rtol = if self.rtol > 0.0 {
+            self.rtol
+        } else {
+            DEFAULT_RTOL
+        };
+        self.p
+            .advance(self.u.supply_flow, &mut self.s, step, rtol)
+            .map_err(|e| ModelError::new(e.to_string()))
     }
 }

@@ -45,6 +45,9 @@ use serde::{Deserialize, Serialize};
 use super::fluid::ATMOSPHERIC_PRESSURE;
 use super::hydraulic::{floored, CAVITATION_PRESSURE};
 
+mod step;
+pub use step::StepError;
+
 /// Parameters, SI units; names as in docs/model-reference.md
 /// (HydraulicPowerUnit).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -81,7 +84,7 @@ pub struct Inputs {
     pub supply_flow: f64,
 }
 
-/// Newton iterations of [`Parameters::project`] at most: a step across
+/// Newton iterations of [`Parameters::settle`] at most: a step across
 /// the precharge needs a few, an ordinary step one.
 const PROJECTION_ITERATIONS: usize = 20;
 
@@ -173,63 +176,30 @@ impl Parameters {
         (CAVITATION_PRESSURE - s[PRESSURE]).max(0.0) * self.line_volume / self.bulk_modulus
     }
 
-    /// [xi', V_oil'] (xi = p_s above the floor): xi' = net / C and
-    /// V_oil' = C_acc xi'. With C_acc = V_gas/(n P) both are written over
-    /// one denominator, net beta / (V_line + beta V_gas/(n P)) =
-    /// net beta n P / (V_line n P + beta V_gas), so that a stage costs one
-    /// division: the integrator's stages run one after the other and a
-    /// division's latency is most of a stage's.
-    pub fn derivatives(&self, u: &Inputs, s: &State) -> State {
-        let p = s[PRESSURE];
-        let net = self.pump_flow - self.relief_flow(p) - u.supply_flow;
-        if !self.charged(p) {
-            return [net * self.bulk_modulus / self.line_volume, 0.0];
-        }
-        let n_p = self.polytropic_exponent * (p + ATMOSPHERIC_PRESSURE);
-        let beta_gas = self.bulk_modulus * (self.accumulator_volume - s[OIL]);
-        let per = net / (self.line_volume * n_p + beta_gas);
-        [per * self.bulk_modulus * n_p, per * beta_gas]
+    /// V_line/beta [m3/Pa], the line's capacitance.
+    fn line_capacitance(&self) -> f64 {
+        self.line_volume / self.bulk_modulus
     }
 
-    /// The stiff diagonal of the Jacobian for the Rosenbrock-W integrator:
-    /// d xi'/d xi = -K_r / C while the relief valve passes oil (its time
-    /// constant C/K_r is 77 us with no accumulator, shorter than a
-    /// communication step), else 0; the oil's own entry is 0.
-    pub fn stiff_diagonal(&self, s: &State) -> State {
-        let p = s[PRESSURE];
-        if p <= self.relief_pressure {
-            return [0.0, 0.0];
-        }
-        // -K_r / C over one division, as in `derivatives`.
-        let k_beta = -self.relief_flow_gain * self.bulk_modulus;
-        if !self.charged(p) {
-            return [k_beta / self.line_volume, 0.0];
-        }
-        let n_p = self.polytropic_exponent * (p + ATMOSPHERIC_PRESSURE);
-        let beta_gas = self.bulk_modulus * (self.accumulator_volume - s[OIL]);
-        [k_beta * n_p / (self.line_volume * n_p + beta_gas), 0.0]
+    /// The stored oil V_line xi/beta + V_oil [m3] at state s (less the
+    /// cavity below the floor, where xi < p_v).
+    pub fn stored_oil(&self, s: &State) -> f64 {
+        self.line_capacitance() * s[PRESSURE] + s[OIL]
     }
 
-    /// After every accepted integrator step: the state back on the gas
-    /// law, V_oil = V_oil(p_s), keeping the stored oil
-    /// V_line xi/beta + V_oil as integrated. With the relief valve closed
-    /// the integrator keeps that sum exact (its rate is the net flow in
-    /// every stage), so no oil is created or lost here either; resetting
-    /// V_oil alone would drop what a step across the precharge left in
-    /// the accumulator (9.5e-10 m3 at 40 l/min with ROS34PW2). The pressure
-    /// solves V_line p/beta + V_oil(p) = stored: below the precharge
-    /// directly, above it by Newton's method, which for this concave
-    /// increasing function approaches the root from below after its first
-    /// iterate. After an ordinary step one iterate (one power function)
-    /// moves the pressure by far less than 1e-7 of itself.
-    pub fn project(&self, s: &mut State) {
-        let c_line = self.line_volume / self.bulk_modulus;
-        let stored = c_line * s[PRESSURE] + s[OIL];
+    /// The state on the gas law holding `stored` oil, from a guess of its
+    /// pressure: the pressure solves V_line p/beta + V_oil(p) = stored,
+    /// below the precharge directly, above it by Newton's method, which for
+    /// this concave increasing function approaches the root from below
+    /// after its first iterate. From a guess within a few Pa one iterate
+    /// (one power function) moves the pressure by far less than 1e-7 of
+    /// itself.
+    pub fn settle(&self, stored: f64, guess: f64) -> State {
+        let c_line = self.line_capacitance();
         if self.accumulator_volume <= 0.0 || stored <= c_line * self.precharge_pressure {
-            *s = [stored / c_line, 0.0];
-            return;
+            return [stored / c_line, 0.0];
         }
-        let mut p = s[PRESSURE].max(self.precharge_pressure);
+        let mut p = guess.max(self.precharge_pressure);
         for _ in 0..PROJECTION_ITERATIONS {
             let oil = self.accumulator_oil(p);
             let n_p = self.polytropic_exponent * (p + ATMOSPHERIC_PRESSURE);
@@ -243,7 +213,14 @@ impl Parameters {
                 break;
             }
         }
-        *s = [p, stored - c_line * p];
+        [p, stored - c_line * p]
+    }
+
+    /// The state back on the gas law, V_oil = V_oil(p_s), keeping its
+    /// stored oil ([`Parameters::settle`]). Resetting V_oil alone would
+    /// drop what a step across the precharge left in the accumulator.
+    pub fn project(&self, s: &mut State) {
+        *s = self.settle(self.stored_oil(s), s[PRESSURE]);
     }
 
     /// p_s Q_pump [W].

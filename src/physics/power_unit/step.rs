@@ -1,0 +1,149 @@
+//! One communication step of the supply line with the demand held, solved
+//! piece by piece in closed form instead of by a Runge–Kutta method
+//! (docs/model-reference.md, HydraulicPowerUnit, Numerical method):
+//!
+//! * Relief valve closed: the stored oil V_line xi/beta + V_oil grows at
+//!   the net flow a = Q_pump - Q_demand, a constant over the step, so its
+//!   value at the end is exact and the pressure follows from the gas law
+//!   ([`Parameters::settle`], one power function). Exact across the
+//!   precharge and the -1 bar floor (the cavity) too.
+//! * Relief valve open: p' = (a - K_r (p - p_r)) / C(p) with C frozen at
+//!   the piece's start, p = p_ss + (p_0 - p_ss) exp(-K_r t / C),
+//!   p_ss = p_r + a/K_r: exact with no accumulator (C = V_line/beta) and at
+//!   the steady pressure. C changes by (1 + 1/n) dp/P, so a piece moves the
+//!   pressure by at most sqrt(rtol) P and its error stays about rtol P.
+//!
+//! A piece ends where the relief valve opens or closes or the pressure
+//! reaches the precharge while the valve passes oil, so no piece straddles
+//! a kink. Why: the Runge–Kutta methods need 4 (ROS34PW2) or 7
+//! (Dormand–Prince) right-hand sides one after the other per step, and a
+//! 0.1 ms step is one piece here.
+
+use super::{Parameters, State, ATMOSPHERIC_PRESSURE, OIL, PRESSURE};
+
+/// Pieces of one step at most; only a long step through a fast relief
+/// transient needs more than a few.
+const MAX_PIECES: usize = 100_000;
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepError {
+    TooManyPieces { pieces: usize },
+}
+
+impl std::fmt::Display for StepError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StepError::TooManyPieces { pieces } => write!(
+                f,
+                "the supply line needed more than {pieces} pieces in one step: \
+                 use a shorter communication step or a smaller relief_flow_gain"
+            ),
+        }
+    }
+}
+
+impl Parameters {
+    /// Advance the state s by h seconds with the demand `supply_flow`
+    /// held, at relative accuracy `rtol`; s stays on the gas law. On error
+    /// s is unchanged.
+    pub fn advance(
+        &self,
+        supply_flow: f64,
+        s: &mut State,
+        h: f64,
+        rtol: f64,
+    ) -> Result<(), StepError> {
+        let a = self.pump_flow - supply_flow;
+        let mut state = *s;
+        let mut left = h;
+        let mut pieces = 0;
+        while left > 0.0 {
+            pieces += 1;
+            if pieces > MAX_PIECES {
+                return Err(StepError::TooManyPieces { pieces: MAX_PIECES });
+            }
+            let p = state[PRESSURE];
+            let open = p > self.relief_pressure || (p == self.relief_pressure && a > 0.0);
+            left -= if open {
+                self.relief_open(a, &mut state, left, rtol)
+            } else {
+                self.relief_closed(a, &mut state, left)
+            };
+        }
+        *s = state;
+        Ok(())
+    }
+
+    /// 1/C [Pa/m3] at state s, over one division.
+    fn inverse_capacitance(&self, s: &State) -> f64 {
+        let p = s[PRESSURE];
+        if !self.charged(p) {
+            return self.bulk_modulus / self.line_volume;
+        }
+        let n_p = self.polytropic_exponent * (p + ATMOSPHERIC_PRESSURE);
+        self.bulk_modulus * n_p
+            / (self.line_volume * n_p + self.bulk_modulus * (self.accumulator_volume - s[OIL]))
+    }
+
+    /// The relief valve closed: the stored oil grows by a t. Returns the
+    /// time taken, all of `left` or until the pressure reaches p_r.
+    fn relief_closed(&self, a: f64, s: &mut State, left: f64) -> f64 {
+        let start = self.stored_oil(s);
+        let guess = s[PRESSURE] + a * left * self.inverse_capacitance(s);
+        let next = self.settle(start + a * left, guess);
+        if next[PRESSURE] <= self.relief_pressure {
+            *s = next;
+            return left;
+        }
+        // The valve cracks within the piece (a > 0): where the stored oil
+        // reaches its value at p_r.
+        let cracking = [
+            self.relief_pressure,
+            self.accumulator_oil(self.relief_pressure),
+        ];
+        let dt = ((self.stored_oil(&cracking) - start) / a).clamp(0.0, left);
+        *s = cracking;
+        dt
+    }
+
+    /// The relief valve open, C frozen at the start (module
+    /// documentation). Returns the time taken: all of `left`, the
+    /// accuracy bound, or until p reaches p_r or the precharge.
+    fn relief_open(&self, a: f64, s: &mut State, left: f64, rtol: f64) -> f64 {
+        let p0 = s[PRESSURE];
+        let p_ss = self.relief_pressure + a / self.relief_flow_gain;
+        let mut inverse_c = self.inverse_capacitance(s);
+        if self.accumulator_volume > 0.0 && p0 == self.precharge_pressure && p_ss > p0 {
+            // Rising from the precharge: the gas takes oil at once.
+            inverse_c = 1.0
+                / (self.line_volume / self.bulk_modulus
+                    + self.accumulator_volume
+                        / (self.polytropic_exponent * self.precharge_absolute()));
+        }
+        let rate = self.relief_flow_gain * inverse_c;
+        let speed = (p0 - p_ss).abs() * rate;
+        let max_move = rtol.sqrt() * (p0 + ATMOSPHERIC_PRESSURE);
+        let mut dt = if speed * left > max_move {
+            max_move / speed
+        } else {
+            left
+        };
+        let mut p = p_ss + (p0 - p_ss) * (-rate * dt).exp();
+        let precharge = if self.accumulator_volume > 0.0 {
+            self.precharge_pressure
+        } else {
+            self.relief_pressure
+        };
+        for level in [self.relief_pressure, precharge] {
+            if (p0 - level) * (p - level) < 0.0 {
+                let t = ((p0 - p_ss) / (level - p_ss)).ln() / rate;
+                if t < dt {
+                    dt = t.max(0.0);
+                    p = level;
+                }
+            }
+        }
+        *s = [p, self.accumulator_oil(p)];
+        dt
+    }
+}
