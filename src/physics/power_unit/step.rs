@@ -7,11 +7,15 @@
 //!   value at the end is exact and the pressure follows from the gas law
 //!   ([`Parameters::settle`], one power function). Exact across the
 //!   precharge and the -1 bar floor (the cavity) too.
-//! * Relief valve open: p' = (a - K_r (p - p_r)) / C(p) with C frozen at
-//!   the piece's start, p = p_ss + (p_0 - p_ss) exp(-K_r t / C),
+//! * Relief valve open: p' = (a - K_r (p - p_r)) / C(p) with C held at
+//!   its value halfway through the piece (C_acc ~ P^-(1 + 1/n) to first
+//!   order from the start), p = p_ss + (p_0 - p_ss) exp(-K_r t / C),
 //!   p_ss = p_r + a/K_r: exact with no accumulator (C = V_line/beta) and at
-//!   the steady pressure. C changes by (1 + 1/n) dp/P, so a piece moves the
-//!   pressure by at most sqrt(rtol) P and its error stays about rtol P.
+//!   the steady pressure. A piece's error is then of order dp (dp/P)^2;
+//!   a piece moves the pressure by at most sqrt(rtol) P, so the pieces of
+//!   a move of Dp err by about rtol Dp together. (C held at the piece's
+//!   start erred by about Dp dp/P: 13 Pa, 8 rtol P, in the benchmark's
+//!   square wave.)
 //!
 //! A piece ends where the relief valve opens or closes or the pressure
 //! reaches the precharge while the valve passes oil, so no piece straddles
@@ -106,28 +110,36 @@ impl Parameters {
         dt
     }
 
-    /// The relief valve open, C frozen at the start (module
-    /// documentation). Returns the time taken: all of `left`, the
-    /// accuracy bound, or until p reaches p_r or the precharge.
+    /// The relief valve open, C held at its value halfway through the
+    /// piece (module documentation). Returns the time taken: all of
+    /// `left`, the accuracy bound, or until p reaches p_r or the precharge.
     fn relief_open(&self, a: f64, s: &mut State, left: f64, rtol: f64) -> f64 {
         let p0 = s[PRESSURE];
         let p_ss = self.relief_pressure + a / self.relief_flow_gain;
-        let mut inverse_c = self.inverse_capacitance(s);
-        if self.accumulator_volume > 0.0 && p0 == self.precharge_pressure && p_ss > p0 {
+        let big_p = p0 + ATMOSPHERIC_PRESSURE;
+        let c_line = self.line_volume / self.bulk_modulus;
+        let n = self.polytropic_exponent;
+        let c_acc = if self.charged(p0) {
+            (self.accumulator_volume - s[OIL]) / (n * big_p)
+        } else if self.accumulator_volume > 0.0 && p0 == self.precharge_pressure && p_ss > p0 {
             // Rising from the precharge: the gas takes oil at once.
-            inverse_c = 1.0
-                / (self.line_volume / self.bulk_modulus
-                    + self.accumulator_volume
-                        / (self.polytropic_exponent * self.precharge_absolute()));
-        }
-        let rate = self.relief_flow_gain * inverse_c;
-        let speed = (p0 - p_ss).abs() * rate;
-        let max_move = rtol.sqrt() * (p0 + ATMOSPHERIC_PRESSURE);
+            self.accumulator_volume / (n * big_p)
+        } else {
+            0.0
+        };
+        let rate_0 = self.relief_flow_gain / (c_line + c_acc);
+        let speed = (p0 - p_ss).abs() * rate_0;
+        let max_move = rtol.sqrt() * big_p;
         let mut dt = if speed * left > max_move {
             max_move / speed
         } else {
             left
         };
+        // C_acc ~ P^-(1 + 1/n): its value at the piece's middle pressure, to
+        // first order, from the linear estimate of the piece's move.
+        let moved = (p_ss - p0) * (rate_0 * dt).min(1.0);
+        let c_mid = c_line + c_acc * (1.0 - (1.0 + 1.0 / n) * moved / (2.0 * big_p));
+        let rate = self.relief_flow_gain / c_mid;
         let mut p = p_ss + (p0 - p_ss) * (-rate * dt).exp();
         let precharge = if self.accumulator_volume > 0.0 {
             self.precharge_pressure
