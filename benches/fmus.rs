@@ -7,6 +7,8 @@
 //! Dopri5) on the same equations near standstill, where friction makes them
 //! stiff. See docs/performance.md for the figures.
 
+mod common;
+
 use std::ffi::CString;
 use std::ptr::null_mut;
 use std::time::Duration;
@@ -18,37 +20,13 @@ use actuator_fmus::fmi2::{BaseType, Causality, FmuModel, Instance, Kind};
 use actuator_fmus::fmi_sys::fmi2::*;
 use actuator_fmus::models::hydraulic_actuator::TOLERANCES;
 use actuator_fmus::models::{
-    for_each_fmu, FmuVisitor, HydraulicActuator, HydraulicForceController,
+    for_each_fmu, FmuVisitor, HydraulicActuator, HydraulicForceController, HydraulicPowerUnit,
 };
 use actuator_fmus::physics::hydraulic::Inputs;
 use actuator_fmus::solver::{self, rosenbrock, StepControl};
+use common::{real_vrs, square, vr, CAbi, Case, HYDRAULIC_ACTUATOR_CASES, POWER_UNIT_CASES};
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
 use ode_solvers::{OutputType, SVector, System};
-
-fn real_vrs<M: FmuModel>(causality: Causality) -> Vec<u32> {
-    M::variables()
-        .iter()
-        .filter(|v| v.causality == causality && matches!(v.kind, Kind::Real { .. }))
-        .map(|v| v.value_reference)
-        .collect()
-}
-
-fn vr<M: FmuModel>(name: &str) -> u32 {
-    M::variables()
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("{} has no variable {name}", M::NAME))
-        .value_reference
-}
-
-/// A slow square wave (2.5 Hz) that keeps the models moving but bounded.
-fn square(t: f64, amplitude: f64) -> f64 {
-    if (t * 5.0) as i64 % 2 == 0 {
-        amplitude
-    } else {
-        -amplitude
-    }
-}
 
 fn bench_do_step<M: FmuModel>(c: &mut Criterion, amplitude: f64) {
     let inputs = real_vrs::<M>(Causality::Input);
@@ -466,6 +444,30 @@ fn bench_integrators(c: &mut Criterion) {
     }
 }
 
+/// The C-ABI round trip of each case of benches/common/mod.rs with its
+/// effects on (the defaults are the round trips above), for the ratios to
+/// the defaults (`cargo bench --bench step_ratio` measures them in one run).
+fn bench_cases(c: &mut Criterion) {
+    fn one<M: FmuModel>(c: &mut Criterion, case: &Case) {
+        let mut fmu = CAbi::<M>::new(case);
+        c.bench_function(
+            &format!("{} set/doStep(0.1 ms)/get via C ABI", case.name),
+            |b| {
+                b.iter(|| {
+                    fmu.step();
+                    black_box(&fmu.values);
+                })
+            },
+        );
+    }
+    for case in &HYDRAULIC_ACTUATOR_CASES[1..] {
+        one::<HydraulicActuator>(c, case);
+    }
+    for case in &POWER_UNIT_CASES[1..] {
+        one::<HydraulicPowerUnit>(c, case);
+    }
+}
+
 struct Benches<'a>(&'a mut Criterion);
 
 impl FmuVisitor for Benches<'_> {
@@ -478,6 +480,7 @@ impl FmuVisitor for Benches<'_> {
 fn all(c: &mut Criterion) {
     for_each_fmu(&mut Benches(c));
     bench_every_effect(c);
+    bench_cases(c);
     bench_integrators(c);
 
     let f = e2_loop();

@@ -119,14 +119,18 @@ impl Parameters {
         let big_p = p0 + ATMOSPHERIC_PRESSURE;
         let c_line = self.line_volume / self.bulk_modulus;
         let n = self.polytropic_exponent;
-        let c_acc = if self.charged(p0) {
-            (self.accumulator_volume - s[OIL]) / (n * big_p)
+        // 1/(n P): C_acc = V_gas/(n P) and its change below share it, so
+        // that the chain of divisions to the piece's end stays short.
+        let per_n_p = 1.0 / (n * big_p);
+        let gas = if self.charged(p0) {
+            self.accumulator_volume - s[OIL]
         } else if self.accumulator_volume > 0.0 && p0 == self.precharge_pressure && p_ss > p0 {
             // Rising from the precharge: the gas takes oil at once.
-            self.accumulator_volume / (n * big_p)
+            self.accumulator_volume
         } else {
             0.0
         };
+        let c_acc = gas * per_n_p;
         let rate_0 = self.relief_flow_gain / (c_line + c_acc);
         let speed = (p0 - p_ss).abs() * rate_0;
         let max_move = rtol.sqrt() * big_p;
@@ -136,9 +140,10 @@ impl Parameters {
             left
         };
         // C_acc ~ P^-(1 + 1/n): its value at the piece's middle pressure, to
-        // first order, from the linear estimate of the piece's move.
+        // first order, from the linear estimate of the piece's move:
+        // C_acc (1 - (1 + 1/n) move/(2 P)) = C_acc - (n + 1) move C_acc/(2 n P).
         let moved = (p_ss - p0) * (rate_0 * dt).min(1.0);
-        let c_mid = c_line + c_acc * (1.0 - (1.0 + 1.0 / n) * moved / (2.0 * big_p));
+        let c_mid = c_line + c_acc * (1.0 - 0.5 * (n + 1.0) * moved * per_n_p);
         let rate = self.relief_flow_gain / c_mid;
         let mut p = p_ss + (p0 - p_ss) * (-rate * dt).exp();
         let precharge = if self.accumulator_volume > 0.0 {
