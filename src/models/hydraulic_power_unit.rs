@@ -144,10 +144,7 @@ impl FmuModel for HydraulicPowerUnit {
     fn documentation() -> Documentation {
         Documentation {
             body_html: include_str!("hydraulic_power_unit.html"),
-            references: &[
-                "H. E. Merritt, Hydraulic Control Systems, Wiley, 1967.",
-                "E. Hairer, S. P. Nørsett, G. Wanner, Solving Ordinary Differential Equations I, Springer, 1993 (Dormand–Prince 5(4)).",
-            ],
+            references: &["H. E. Merritt, Hydraulic Control Systems, Wiley, 1967."],
         }
     }
 
