@@ -141,3 +141,26 @@ fn with_no_accumulator_the_pieces_are_exact_through_the_floor() {
     );
     assert!(worst < 1e-9 * range, "{worst} Pa");
 }
+
+#[test]
+fn the_oil_stays_on_the_gas_law_over_a_long_run() {
+    // 20 s of the square wave (200 000 steps): the accumulator's oil from
+    // the series between evaluations of the power function against the
+    // gas law V_0 (1 - (P_0/P)^(1/n)) at every step.
+    let line = DEFAULTS;
+    let mut sim = Sim::<HydraulicPowerUnit>::new(&[]);
+    let h = 1e-4;
+    let mut worst = 0.0f64;
+    for k in 0..200_000 {
+        sim.set("supply_flow", square(k as f64 * h, 12.0 * LPM));
+        sim.step(h);
+        let p = sim.get("supply_pressure");
+        let gas_law = line.v_0 * (1.0 - ((line.p_pre + P_ATM) / (p + P_ATM)).powf(1.0 / line.n));
+        worst = worst.max((sim.get("accumulator_oil_volume") - gas_law).abs());
+    }
+    println!(
+        "20 s: accumulator oil off the gas law by at most {worst:.2e} m3 ({:.1e} of V_0)",
+        worst / line.v_0
+    );
+    assert!(worst < 1e-13 * line.v_0, "{worst}");
+}

@@ -24,10 +24,15 @@ pub struct HydraulicPowerUnit {
     pub s: State,
     /// Relative tolerance from fmi2SetupExperiment; 0 = the default.
     pub rtol: f64,
+    /// Steps since the gas law was last evaluated by the power function.
+    pub steps_since_exact: u32,
 }
 
 /// Default relative tolerance, also the DefaultExperiment's.
 pub const DEFAULT_RTOL: f64 = 1e-7;
+
+/// Steps between evaluations of the gas law by the power function.
+const EXACT_EVERY: u32 = 256;
 
 type U = HydraulicPowerUnit;
 
@@ -157,6 +162,7 @@ impl FmuModel for HydraulicPowerUnit {
 
     fn initialize(&mut self) -> Result<(), ModelError> {
         self.s = self.p.initial_state();
+        self.steps_since_exact = 0;
         Ok(())
     }
 
@@ -170,8 +176,13 @@ impl FmuModel for HydraulicPowerUnit {
         } else {
             DEFAULT_RTOL
         };
+        // The series' rounding is re-anchored on the power function every
+        // EXACT_EVERY steps (each step adds about 1e-16 of V_gas).
+        let exact = self.steps_since_exact == 0;
         self.p
-            .advance(self.u.supply_flow, &mut self.s, step, rtol)
-            .map_err(|e| ModelError::new(e.to_string()))
+            .advance(self.u.supply_flow, &mut self.s, step, rtol, exact)
+            .map_err(|e| ModelError::new(e.to_string()))?;
+        self.steps_since_exact = (self.steps_since_exact + 1) % EXACT_EVERY;
+        Ok(())
     }
 }

@@ -149,6 +149,46 @@ impl Parameters {
         }
     }
 
+    /// V_oil at p as [`Self::accumulator_oil`] gives it, from a nearby
+    /// point of the gas law when there is one, `anchor` = (P_a absolute,
+    /// V_gas there): V_gas = V_gas,a (P_a/P)^(1/n) by seven terms of the
+    /// binomial series while |P/P_a - 1| <= 1e-3 (truncation below 1e-21),
+    /// else the power function. Why: the power function was a fifth of a
+    /// step's cost through the C ABI (perf), the series a few
+    /// multiplications; its rounding accumulates from anchor to anchor, so
+    /// the caller anchors on the power function now and then.
+    pub fn accumulator_oil_near(&self, p: f64, anchor: Option<(f64, f64)>) -> f64 {
+        if !self.charged(p) {
+            return 0.0;
+        }
+        if let Some((big_p_a, gas_a)) = anchor {
+            let x = (p + ATMOSPHERIC_PRESSURE - big_p_a) / big_p_a;
+            if x.abs() <= 1e-3 {
+                // (1 + x)^a = sum_k binom(a, k) x^k, a = -1/n.
+                let a = -1.0 / self.polytropic_exponent;
+                let c2 = a * (a - 1.0) * 0.5;
+                let c3 = c2 * (a - 2.0) * (1.0 / 3.0);
+                let c4 = c3 * (a - 3.0) * 0.25;
+                let c5 = c4 * (a - 4.0) * 0.2;
+                let c6 = c5 * (a - 5.0) * (1.0 / 6.0);
+                let ratio = 1.0 + x * (a + x * (c2 + x * (c3 + x * (c4 + x * (c5 + x * c6)))));
+                return self.accumulator_volume - gas_a * ratio;
+            }
+        }
+        self.accumulator_oil(p)
+    }
+
+    /// The anchor for [`Self::accumulator_oil_near`] at state s (on the gas
+    /// law), if the accumulator is charged there.
+    fn gas_anchor(&self, s: &State) -> Option<(f64, f64)> {
+        self.charged(s[PRESSURE]).then(|| {
+            (
+                s[PRESSURE] + ATMOSPHERIC_PRESSURE,
+                self.accumulator_volume - s[OIL],
+            )
+        })
+    }
+
     /// C_acc = dV_oil/dp [m3/Pa] = V_gas/(n P) with V_gas = V_0 - V_oil,
     /// from the state's oil volume; 0 at or below the precharge.
     pub fn accumulator_capacitance(&self, s: &State) -> f64 {
@@ -194,14 +234,14 @@ impl Parameters {
     /// after its first iterate. From a guess within a few Pa one iterate
     /// (one power function) moves the pressure by far less than 1e-7 of
     /// itself.
-    pub fn settle(&self, stored: f64, guess: f64) -> State {
+    pub fn settle(&self, stored: f64, guess: f64, anchor: Option<(f64, f64)>) -> State {
         let c_line = self.line_capacitance();
         if self.accumulator_volume <= 0.0 || stored <= c_line * self.precharge_pressure {
             return [stored / c_line, 0.0];
         }
         let mut p = guess.max(self.precharge_pressure);
         for _ in 0..PROJECTION_ITERATIONS {
-            let oil = self.accumulator_oil(p);
+            let oil = self.accumulator_oil_near(p, anchor);
             let n_p = self.polytropic_exponent * (p + ATMOSPHERIC_PRESSURE);
             // (g(p) - stored) / g'(p), g' = V_line/beta + V_gas/(n P).
             let d =
@@ -216,11 +256,11 @@ impl Parameters {
         [p, stored - c_line * p]
     }
 
-    /// The state back on the gas law, V_oil = V_oil(p_s), keeping its
+    /// The state back on the gas law (by the power function), keeping its
     /// stored oil ([`Parameters::settle`]). Resetting V_oil alone would
     /// drop what a step across the precharge left in the accumulator.
     pub fn project(&self, s: &mut State) {
-        *s = self.settle(self.stored_oil(s), s[PRESSURE]);
+        *s = self.settle(self.stored_oil(s), s[PRESSURE], None);
     }
 
     /// p_s Q_pump [W].

@@ -48,14 +48,16 @@ impl std::fmt::Display for StepError {
 
 impl Parameters {
     /// Advance the state s by h seconds with the demand `supply_flow`
-    /// held, at relative accuracy `rtol`; s stays on the gas law. On error
-    /// s is unchanged.
+    /// held, at relative accuracy `rtol`; s stays on the gas law, by the
+    /// power function if `exact`, else by the series from the state before
+    /// ([`Parameters::accumulator_oil_near`]). On error s is unchanged.
     pub fn advance(
         &self,
         supply_flow: f64,
         s: &mut State,
         h: f64,
         rtol: f64,
+        exact: bool,
     ) -> Result<(), StepError> {
         let a = self.pump_flow - supply_flow;
         let mut state = *s;
@@ -68,10 +70,11 @@ impl Parameters {
             }
             let p = state[PRESSURE];
             let open = p > self.relief_pressure || (p == self.relief_pressure && a > 0.0);
+            let anchor = if exact { None } else { self.gas_anchor(&state) };
             left -= if open {
-                self.relief_open(a, &mut state, left, rtol)
+                self.relief_open(a, &mut state, left, rtol, anchor)
             } else {
-                self.relief_closed(a, &mut state, left)
+                self.relief_closed(a, &mut state, left, anchor)
             };
         }
         *s = state;
@@ -91,10 +94,10 @@ impl Parameters {
 
     /// The relief valve closed: the stored oil grows by a t. Returns the
     /// time taken, all of `left` or until the pressure reaches p_r.
-    fn relief_closed(&self, a: f64, s: &mut State, left: f64) -> f64 {
+    fn relief_closed(&self, a: f64, s: &mut State, left: f64, anchor: Option<(f64, f64)>) -> f64 {
         let start = self.stored_oil(s);
         let guess = s[PRESSURE] + a * left * self.inverse_capacitance(s);
-        let next = self.settle(start + a * left, guess);
+        let next = self.settle(start + a * left, guess, anchor);
         if next[PRESSURE] <= self.relief_pressure {
             *s = next;
             return left;
@@ -113,7 +116,14 @@ impl Parameters {
     /// The relief valve open, C held at its value halfway through the
     /// piece (module documentation). Returns the time taken: all of
     /// `left`, the accuracy bound, or until p reaches p_r or the precharge.
-    fn relief_open(&self, a: f64, s: &mut State, left: f64, rtol: f64) -> f64 {
+    fn relief_open(
+        &self,
+        a: f64,
+        s: &mut State,
+        left: f64,
+        rtol: f64,
+        anchor: Option<(f64, f64)>,
+    ) -> f64 {
         let p0 = s[PRESSURE];
         let p_ss = self.relief_pressure + a / self.relief_flow_gain;
         let big_p = p0 + ATMOSPHERIC_PRESSURE;
@@ -160,7 +170,7 @@ impl Parameters {
                 }
             }
         }
-        *s = [p, self.accumulator_oil(p)];
+        *s = [p, self.accumulator_oil_near(p, anchor)];
         dt
     }
 }
