@@ -155,7 +155,7 @@ impl Parameters {
         let moved = (p_ss - p0) * (rate_0 * dt).min(1.0);
         let c_mid = c_line + c_acc * (1.0 - 0.5 * (n + 1.0) * moved * per_n_p);
         let rate = self.relief_flow_gain / c_mid;
-        let mut p = p_ss + (p0 - p_ss) * (-rate * dt).exp();
+        let mut p = p_ss + (p0 - p_ss) * decay(rate * dt);
         let precharge = if self.accumulator_volume > 0.0 {
             self.precharge_pressure
         } else {
@@ -172,5 +172,32 @@ impl Parameters {
         }
         *s = [p, self.accumulator_oil_near(p, anchor)];
         dt
+    }
+}
+
+/// exp(-y) for y >= 0: by eight terms of its Taylor series for y <= 0.02
+/// (a 0.1 ms step is y = 0.0064 with the defaults; truncation below 1e-18),
+/// else the exponential function, the larger part of an open-valve piece.
+fn decay(y: f64) -> f64 {
+    if y > 0.02 {
+        return (-y).exp();
+    }
+    let t = -y;
+    1.0 + t
+        * (1.0
+            + t * (0.5
+                + t * ((1.0 / 6.0)
+                    + t * ((1.0 / 24.0)
+                        + t * ((1.0 / 120.0) + t * ((1.0 / 720.0) + t * (1.0 / 5040.0)))))))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn decay_is_the_exponential() {
+        for y in [0.0, 1e-9, 1e-4, 0.0064, 0.0199, 0.02, 0.021, 1.3, 40.0] {
+            let want = (-y as f64).exp();
+            assert!((super::decay(y) - want).abs() <= 4e-16 * want, "{y}");
+        }
     }
 }
