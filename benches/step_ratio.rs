@@ -1,11 +1,12 @@
-//! Cost ratios of doStep through the C ABI (fmi2SetReal + fmi2DoStep(0.1 ms)
-//! + fmi2GetReal of every real output) on a machine other jobs load:
+//! Cost ratios of doStep through the C ABI (fmi2SetReal, fmi2DoStep(0.1 ms)
+//! and fmi2GetReal of every real output) on a machine other jobs load:
 //! HydraulicPowerUnit against HydraulicActuator, and every case with its
 //! effects on against the same FMU's defaults (benches/common/mod.rs).
 //!
 //! The cases run in turn, in rounds of one block of steps each, all
 //! instances in this thread; a block is timed in the thread's own CPU time
-//! (CLOCK_THREAD_CPUTIME_ID), which other processes' load does not add to,
+//! (CLOCK_THREAD_CPUTIME_ID), to which other processes' run time does not
+//! add (their contention for the shared cores and caches still does),
 //! and the ratios are taken within a round, so that the machine's speed
 //! drifting between rounds cancels. Prints per case the median and range
 //! of ns per step, and the ratios' median and range over the rounds.

@@ -195,8 +195,8 @@ fn decay(y: f64) -> f64 {
 mod tests {
     #[test]
     fn decay_is_the_exponential() {
-        for y in [0.0, 1e-9, 1e-4, 0.0064, 0.0199, 0.02, 0.021, 1.3, 40.0] {
-            let want = (-y as f64).exp();
+        for y in [0.0f64, 1e-9, 1e-4, 0.0064, 0.0199, 0.02, 0.021, 1.3, 40.0] {
+            let want = (-y).exp();
             assert!((super::decay(y) - want).abs() <= 4e-16 * want, "{y}");
         }
     }
