@@ -13,16 +13,13 @@
 //! C_acc jumps at the precharge (from 0 to V_0/(n P_0)), so p_s' is
 //! discontinuous there while p_s itself is continuous.
 //!
-//! The oil in the accumulator is carried as a second state beside p_s,
-//! with its own volume balance V_oil' = C_acc p_s', C_acc = V_gas/(n P),
-//! V_gas = V_0 - V_oil (from d(P V_gas^n) = 0): the same equation, but a
-//! derivative evaluation needs no power function, only two divisions. An
-//! integrator's stages are evaluated one after the other, so powf's latency
-//! (7 stages a step) was most of a step's cost: the FMU's doStep benchmark
-//! took 0.86 µs with a powf in every stage and 0.38 µs without, one run
-//! each on the same loaded machine (180 ns without on an idler one).
-//! [`Parameters::project`] resets V_oil to the gas law after every step,
-//! so the two states never drift apart.
+//! The oil in the accumulator is carried as a second state beside p_s, on
+//! the gas law, so that C_acc = V_gas/(n P), V_gas = V_0 - V_oil (from
+//! d(P V_gas^n) = 0), needs no power function. A communication step is
+//! solved in closed form (`step.rs`: `Parameters::advance`), which keeps the
+//! stored oil V_line xi/beta + V_oil exact while the relief valve is closed;
+//! [`Parameters::settle`] finds the pressure on the gas law for a stored
+//! oil volume.
 //!
 //! Pure oil cavitates: as in HydraulicActuator, the line cannot be drawn
 //! below -1 bar gauge. There it holds the floor p_v and opens a cavity
