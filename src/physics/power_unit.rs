@@ -13,16 +13,13 @@
 //! C_acc jumps at the precharge (from 0 to V_0/(n P_0)), so p_s' is
 //! discontinuous there while p_s itself is continuous.
 //!
-//! The oil in the accumulator is carried as a second state beside p_s,
-//! with its own volume balance V_oil' = C_acc p_s', C_acc = V_gas/(n P),
-//! V_gas = V_0 - V_oil (from d(P V_gas^n) = 0): the same equation, but a
-//! derivative evaluation needs no power function, only two divisions. An
-//! integrator's stages are evaluated one after the other, so powf's latency
-//! (7 stages a step) was most of a step's cost: the FMU's doStep benchmark
-//! took 0.86 µs with a powf in every stage and 0.38 µs without, one run
-//! each on the same loaded machine (180 ns without on an idler one).
-//! [`Parameters::project`] resets V_oil to the gas law after every step,
-//! so the two states never drift apart.
+//! The oil in the accumulator is carried as a second state beside p_s, on
+//! the gas law, so that C_acc = V_gas/(n P), V_gas = V_0 - V_oil (from
+//! d(P V_gas^n) = 0), needs no power function. A communication step is
+//! solved in closed form (`step.rs`: `Parameters::advance`), which keeps the
+//! stored oil V_line xi/beta + V_oil exact while the relief valve is closed;
+//! [`Parameters::settle`] finds the pressure on the gas law for a stored
+//! oil volume.
 //!
 //! Pure oil cavitates: as in HydraulicActuator, the line cannot be drawn
 //! below -1 bar gauge. There it holds the floor p_v and opens a cavity
@@ -44,6 +41,9 @@ use serde::{Deserialize, Serialize};
 
 use super::fluid::ATMOSPHERIC_PRESSURE;
 use super::hydraulic::{floored, CAVITATION_PRESSURE};
+
+mod step;
+pub use step::StepError;
 
 /// Parameters, SI units; names as in docs/model-reference.md
 /// (HydraulicPowerUnit).
@@ -80,6 +80,10 @@ pub struct Inputs {
     /// Flow drawn by the consumer Q_demand [m3/s] (an actuator's supply_flow).
     pub supply_flow: f64,
 }
+
+/// Newton iterations of [`Parameters::settle`] at most: a step across
+/// the precharge needs a few, an ordinary step one.
+const PROJECTION_ITERATIONS: usize = 20;
 
 /// State: the supply pressure p_s [Pa, gauge] and the oil in the
 /// accumulator V_oil [m3].
@@ -142,6 +146,46 @@ impl Parameters {
         }
     }
 
+    /// V_oil at p as [`Self::accumulator_oil`] gives it, from a nearby
+    /// point of the gas law when there is one, `anchor` = (P_a absolute,
+    /// V_gas there): V_gas = V_gas,a (P_a/P)^(1/n) by seven terms of the
+    /// binomial series while |P/P_a - 1| <= 1e-3 (truncation below 1e-21),
+    /// else the power function. Why: the power function was a fifth of a
+    /// step's cost through the C ABI (perf), the series a few
+    /// multiplications; its rounding accumulates from anchor to anchor, so
+    /// the caller anchors on the power function now and then.
+    pub fn accumulator_oil_near(&self, p: f64, anchor: Option<(f64, f64)>) -> f64 {
+        if !self.charged(p) {
+            return 0.0;
+        }
+        if let Some((big_p_a, gas_a)) = anchor {
+            let x = (p + ATMOSPHERIC_PRESSURE - big_p_a) / big_p_a;
+            if x.abs() <= 1e-3 {
+                // (1 + x)^a = sum_k binom(a, k) x^k, a = -1/n.
+                let a = -1.0 / self.polytropic_exponent;
+                let c2 = a * (a - 1.0) * 0.5;
+                let c3 = c2 * (a - 2.0) * (1.0 / 3.0);
+                let c4 = c3 * (a - 3.0) * 0.25;
+                let c5 = c4 * (a - 4.0) * 0.2;
+                let c6 = c5 * (a - 5.0) * (1.0 / 6.0);
+                let ratio = 1.0 + x * (a + x * (c2 + x * (c3 + x * (c4 + x * (c5 + x * c6)))));
+                return self.accumulator_volume - gas_a * ratio;
+            }
+        }
+        self.accumulator_oil(p)
+    }
+
+    /// The anchor for [`Self::accumulator_oil_near`] at state s (on the gas
+    /// law), if the accumulator is charged there.
+    fn gas_anchor(&self, s: &State) -> Option<(f64, f64)> {
+        self.charged(s[PRESSURE]).then(|| {
+            (
+                s[PRESSURE] + ATMOSPHERIC_PRESSURE,
+                self.accumulator_volume - s[OIL],
+            )
+        })
+    }
+
     /// C_acc = dV_oil/dp [m3/Pa] = V_gas/(n P) with V_gas = V_0 - V_oil,
     /// from the state's oil volume; 0 at or below the precharge.
     pub fn accumulator_capacitance(&self, s: &State) -> f64 {
@@ -169,18 +213,51 @@ impl Parameters {
         (CAVITATION_PRESSURE - s[PRESSURE]).max(0.0) * self.line_volume / self.bulk_modulus
     }
 
-    /// [xi', V_oil'] (xi = p_s above the floor).
-    pub fn derivatives(&self, u: &Inputs, s: &State) -> State {
-        let p = s[PRESSURE];
-        let net = self.pump_flow - self.relief_flow(p) - u.supply_flow;
-        let c_acc = self.accumulator_capacitance(s);
-        let dp = net / (self.line_volume / self.bulk_modulus + c_acc);
-        [dp, c_acc * dp]
+    /// V_line/beta [m3/Pa], the line's capacitance.
+    fn line_capacitance(&self) -> f64 {
+        self.line_volume / self.bulk_modulus
     }
 
-    /// After every accepted integrator step: the oil volume back on the gas law.
+    /// The stored oil V_line xi/beta + V_oil [m3] at state s (less the
+    /// cavity below the floor, where xi < p_v).
+    pub fn stored_oil(&self, s: &State) -> f64 {
+        self.line_capacitance() * s[PRESSURE] + s[OIL]
+    }
+
+    /// The state on the gas law holding `stored` oil, from a guess of its
+    /// pressure: the pressure solves V_line p/beta + V_oil(p) = stored,
+    /// below the precharge directly, above it by Newton's method, which for
+    /// this concave increasing function approaches the root from below
+    /// after its first iterate. From a guess within a few Pa one iterate
+    /// (one power function) moves the pressure by far less than 1e-7 of
+    /// itself.
+    pub fn settle(&self, stored: f64, guess: f64, anchor: Option<(f64, f64)>) -> State {
+        let c_line = self.line_capacitance();
+        if self.accumulator_volume <= 0.0 || stored <= c_line * self.precharge_pressure {
+            return [stored / c_line, 0.0];
+        }
+        let mut p = guess.max(self.precharge_pressure);
+        for _ in 0..PROJECTION_ITERATIONS {
+            let oil = self.accumulator_oil_near(p, anchor);
+            let n_p = self.polytropic_exponent * (p + ATMOSPHERIC_PRESSURE);
+            // (g(p) - stored) / g'(p), g' = V_line/beta + V_gas/(n P).
+            let d =
+                (c_line * p + oil - stored) * n_p / (c_line * n_p + self.accumulator_volume - oil);
+            p -= d;
+            // The oil below follows the tangent: off the gas law by
+            // C_acc' d^2/2, under 1e-17 m3 at this bound.
+            if d.abs() <= 1e-7 * (p + ATMOSPHERIC_PRESSURE) {
+                break;
+            }
+        }
+        [p, stored - c_line * p]
+    }
+
+    /// The state back on the gas law (by the power function), keeping its
+    /// stored oil ([`Parameters::settle`]). Resetting V_oil alone would
+    /// drop what a step across the precharge left in the accumulator.
     pub fn project(&self, s: &mut State) {
-        s[OIL] = self.accumulator_oil(s[PRESSURE]);
+        *s = self.settle(self.stored_oil(s), s[PRESSURE], None);
     }
 
     /// p_s Q_pump [W].
