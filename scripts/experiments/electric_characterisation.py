@@ -204,7 +204,7 @@ def main(dist: str, out_dir: str):
                 arrowprops=dict(arrowstyle="<->", color="r"))
     ax.text(0, 3, f"hysteresis {width / ARCMIN:.2f} arcmin", color="r", ha="center", fontsize=8)
     ax.set(xlabel="torsion [arcmin]", ylabel="transmitted torque [N.m]", title="Torque against torsion")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     ax = axes[0, 1]
     for v, pts in eff:
         if len(pts):
@@ -212,7 +212,7 @@ def main(dist: str, out_dir: str):
                     label=f"{v:g} V (motor {pts[:, 2].min() * 30 / math.pi:.0f}-{pts[:, 2].max() * 30 / math.pi:.0f} rpm)")
     ax.axhline(FRICTION["gear_efficiency"] * 100, color="k", ls="--", lw=0.8, label="gear_efficiency")
     ax.set(xlabel="output torque [N.m]", ylabel="efficiency [%]", title="Efficiency (T_nl 5 N.cm, eta 80 %)")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     ax = axes[0, 2]
     ax.plot(env[:, 0], env[:, 1] * 30 / math.pi, "o", ms=4, label="FMU: steady points")
     w_corner = (V_MAX - R * i_max) / K_W / N
@@ -222,7 +222,7 @@ def main(dist: str, out_dir: str):
     ax.axhline(w_corner * 30 / math.pi, color="gray", lw=0.6)
     ax.set(xlabel="output torque [N.m]", ylabel="joint speed [rpm]",
            title=f"Torque-speed envelope (48 V, {i_max:g} A)")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     ax = axes[1, 0]
     ax.plot(heat[:, 0] / 60, heat[:, 1] - 273.15, label="winding")
     ax.plot(heat[:, 0] / 60, heat[:, 2] - 273.15, label="housing")
@@ -233,20 +233,20 @@ def main(dist: str, out_dir: str):
     if math.isfinite(t_cross):
         ax.axvline(t_cross / 60, color="r", lw=0.6)
     ax.set(xlabel="time [min]", ylabel="temperature [degC]", title="Duty cycle: 5 A 2 s on, 3 s off")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     ax = axes[1, 1]
     ax.plot(cl[:, 0] * 1e3, cl[:, 1], "b-", label="FMU: current")
     ax.plot(cl[:, 0] * 1e3, i_ref * (1 - np.exp(-2 * math.pi * f_c * cl[:, 0])), "k--", lw=0.8,
             label="1 - exp(-2 pi f_c t)")
     ax.set(xlabel="time [ms]", ylabel="current [A]", title="Current-loop step, blocked rotor (2 kHz, 1 mH)")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     ax = axes[1, 2]
     for (name, c), (t, y, _) in e3.items():
         ax.plot(t, y, ("-" if c else "--"), color=("b" if name == "realistic" else "gray"),
                 label=f"{name} drive, {'compensated' if c else 'not compensated'}")
     ax.axhline(10.0, color="r", lw=0.6)
     ax.set(xlabel="time [s]", ylabel="torque [N.m]", title="E3 on a realistic drive")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     for a in axes.flat:
         a.grid(True, alpha=0.4)
     fig.tight_layout()
