@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SeaPlant" guid="{97fb1288-96e8-582a-9e21-49ea43d6ffa1}" description="Series elastic actuator in joint coordinates: motor, spring and joint inertia (UT-SEA, seed 002)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SeaPlant" guid="{9e17b61b-313b-5172-b4b1-b44274e2322d}" description="Series elastic actuator in joint coordinates: motor, spring and joint inertia (UT-SEA, seed 002)" author="actuator-fmus contributors" version="0.1.0" license="MIT OR Apache-2.0" generationTool="actuator-fmus 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SeaPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="A">
@@ -111,6 +111,21 @@
     </ScalarVariable>
     <ScalarVariable name="joint_angle_start" valueReference="107" description="Initial joint angle q_j(0); the joint starts at rest, the spring at k (q_m(0) - q_j(0))" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Angle" unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="current_limit" valueReference="120" description="Amplifier current limit I_max: motor_current is clamped to +-I_max; 0 = none" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Current" unit="A" start="0" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="coulomb_friction" valueReference="121" description="Coulomb friction torque T_C at the motor in joint coordinates (smooth Stribeck curve, as ElectricActuator's input-side friction); 0 = none" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Torque" unit="N.m" start="0" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="breakaway_friction" valueReference="122" description="Breakaway (static) friction torque T_brk &gt;= coulomb_friction at the motor, reached at breakaway_velocity; 0 with coulomb_friction 0 = no friction" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Torque" unit="N.m" start="0" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="breakaway_velocity" valueReference="123" description="Motor velocity (joint coordinates) at which the friction peaks at breakaway_friction" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="AngularVelocity" unit="rad/s" displayUnit="deg/s" start="0.01" min="2.2250738585072014e-308"/>
+    </ScalarVariable>
+    <ScalarVariable name="spring_damping" valueReference="124" description="Damping b_k in parallel with the spring: k (q_m - q_j) + b_k (q_m' - q_j') acts on the joint and, opposite, on the motor; spring_torque stays k (q_m - q_j); 0 = none" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="RotationalDampingConstant" unit="N.m.s/rad" start="0" min="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -2,13 +2,19 @@
 //! `actuator-fmus model-description` from the declarations; do not edit
 //! (`actuator-fmus model-description --check` fails when it is stale).
 
+pub const ANGLE_SENSOR: &str = "{c1dd65a9-078e-5168-a9e3-60ce682f9aac}";
 pub const ELECTRIC_ACTUATOR: &str = "{3054fc78-fcf7-50d0-b638-a756b533aa70}";
 pub const ELECTRIC_TORQUE_CONTROLLER: &str = "{bd67bfea-7549-51e9-b34f-c54569e56943}";
+pub const FORCE_SENSOR: &str = "{6c159a6a-d09e-5e3f-b970-131a356a0c93}";
 pub const HYDRAULIC_ACTUATOR: &str = "{a3ceacbf-c774-5685-8417-626dcc0a7f9e}";
 pub const HYDRAULIC_CYLINDER: &str = "{dbd3b75e-f904-5bc6-91b6-6c8eec74f1ef}";
 pub const HYDRAULIC_FORCE_CONTROLLER: &str = "{1e0bbe98-409c-583c-abe9-bd50f266b440}";
 pub const HYDRAULIC_POWER_UNIT: &str = "{af075192-3a87-52f5-b7be-ecc88432c12b}";
 pub const LOAD_MASS: &str = "{36d643bc-3cc8-58e7-97d3-842f2d3941e9}";
+pub const POSITION_SENSOR: &str = "{78d8c1ed-ea5a-575e-a656-94ec8b517a1c}";
+pub const PRESSURE_SENSOR: &str = "{93e6beff-3c38-5f89-81c1-ba61e3ae3a0a}";
 pub const REFERENCE_SIGNAL: &str = "{edf25aa4-1440-589a-a25e-1fde335da4c2}";
+pub const ROTATIONAL_LOAD: &str = "{583f297a-fe67-585a-a121-ae9d03678a21}";
 pub const SEA_IMPEDANCE_CONTROLLER: &str = "{27d1d484-4134-53b0-aba7-f0a33cc9a7a6}";
-pub const SEA_PLANT: &str = "{97fb1288-96e8-582a-9e21-49ea43d6ffa1}";
+pub const SEA_PLANT: &str = "{9e17b61b-313b-5172-b4b1-b44274e2322d}";
+pub const TORQUE_SENSOR: &str = "{f107f181-a7c9-57bc-90e4-aecf84b81a8f}";
