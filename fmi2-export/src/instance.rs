@@ -132,8 +132,6 @@ struct VrIndex {
     real: Vec<u16>,
     integer: Vec<u16>,
     boolean: Vec<u16>,
-    /// Declaration indices of the Real outputs, checked after every step.
-    real_outputs: Vec<u16>,
 }
 
 const NONE: u16 = u16::MAX;
@@ -144,12 +142,8 @@ impl VrIndex {
             real: Vec::new(),
             integer: Vec::new(),
             boolean: Vec::new(),
-            real_outputs: Vec::new(),
         };
         for (i, v) in vars.iter().enumerate() {
-            if v.base_type() == BaseType::Real && v.causality == Causality::Output {
-                index.real_outputs.push(i as u16);
-            }
             let table = match v.base_type() {
                 BaseType::Real => &mut index.real,
                 BaseType::Integer => &mut index.integer,
@@ -194,6 +188,8 @@ pub struct Instance<M: FmuModel> {
     pub sim: Simulation<M>,
     guid: &'static str,
     index: VrIndex,
+    /// The Real outputs, checked after every step.
+    real_outputs: Vec<RealOutput<M>>,
     /// FMU states handed out by this instance and not yet freed.
     states: Vec<*mut Simulation<M>>,
 }
@@ -219,6 +215,7 @@ impl<M: FmuModel> Instance<M> {
             sim: Simulation::with_start_values(),
             guid: expected,
             index: VrIndex::new(M::variables()),
+            real_outputs: real_outputs(M::variables()),
             states: Vec::new(),
         }))
     }
@@ -327,7 +324,7 @@ impl<M: FmuModel> Instance<M> {
         self.initialize_model()
             .map_err(|e| CallError::error(format!("fmi2ExitInitializationMode: {e}")))?;
         // As after a step: no NaN or infinity leaves the FMU.
-        if let Some((name, x)) = non_finite_output(&self.sim.model, &self.index.real_outputs) {
+        if let Some((name, x)) = non_finite_output(&self.sim.model, &self.real_outputs) {
             self.sim.initialized = false;
             return Err(CallError::error(format!(
                 "fmi2ExitInitializationMode: output {name} is {x} with these parameters and \
@@ -522,9 +519,7 @@ impl<M: FmuModel> Instance<M> {
             Ok(()) => {
                 // Last line of defence: no NaN or infinity leaves the FMU.
                 // (e.g. a controller stepped with h = f64::MAX overflows.)
-                if let Some((name, x)) =
-                    non_finite_output(&self.sim.model, &self.index.real_outputs)
-                {
+                if let Some((name, x)) = non_finite_output(&self.sim.model, &self.real_outputs) {
                     self.sim.phase = Error;
                     return Err(CallError::error(format!(
                         "fmi2DoStep at t = {current} with step {step}: output {name} became {x}; \
@@ -699,16 +694,27 @@ fn set_name(base: BaseType) -> &'static str {
 }
 
 /// The first Real output of `model` that is NaN or infinite, if any.
-fn non_finite_output<M: FmuModel>(model: &M, real_outputs: &[u16]) -> Option<(&'static str, f64)> {
-    real_outputs.iter().find_map(|&i| {
-        let v = &M::variables()[i as usize];
-        match v.kind {
-            Kind::Real { get, .. } => {
-                let x = get(model);
-                (!x.is_finite()).then_some((v.name, x))
-            }
+/// A Real output's name and getter, gathered once at instantiation so that
+/// the check after every step reads no declaration.
+struct RealOutput<M> {
+    name: &'static str,
+    get: fn(&M) -> f64,
+}
+
+fn real_outputs<M>(vars: &[Variable<M>]) -> Vec<RealOutput<M>> {
+    vars.iter()
+        .filter(|v| v.causality == Causality::Output)
+        .filter_map(|v| match v.kind {
+            Kind::Real { get, .. } => Some(RealOutput { name: v.name, get }),
             _ => None,
-        }
+        })
+        .collect()
+}
+
+fn non_finite_output<M>(model: &M, outputs: &[RealOutput<M>]) -> Option<(&'static str, f64)> {
+    outputs.iter().find_map(|o| {
+        let x = (o.get)(model);
+        (!x.is_finite()).then_some((o.name, x))
     })
 }
 

@@ -314,29 +314,46 @@ impl ElectricActuator {
     /// The outputs and the current at the present state and inputs.
     fn snapshot(&self) -> (f64, Snapshot) {
         if self.e.is_off() {
-            let (p, s, u) = (&self.p, &self.s, &self.u);
-            let i = p.current(u, s);
-            let v_a = p.clamped_voltage(u);
-            let torque = s[electric::TORQUE];
-            let w_l = s[electric::VELOCITY];
-            return (
-                i,
-                Snapshot {
-                    torque,
-                    torsion: torque / p.transmission_stiffness,
-                    angle: s[electric::ANGLE],
-                    angular_velocity: w_l,
-                    motor_angle: p.motor_angle(s),
-                    motor_velocity: s[electric::MOTOR_VELOCITY],
-                    applied_voltage: v_a,
-                    motor_torque: p.torque_constant * i,
-                    friction_torque: 0.0,
-                    copper_loss: i * i * p.resistance,
-                    electrical_power: v_a * i,
-                    mechanical_power: torque * w_l,
-                },
-            );
+            self.paper_snapshot()
+        } else {
+            self.effects_snapshot()
         }
+    }
+
+    /// [`Self::snapshot`] with every effect off: seed 000's equations.
+    fn paper_snapshot(&self) -> (f64, Snapshot) {
+        let (p, s, u) = (&self.p, &self.s, &self.u);
+        let i = p.current(u, s);
+        let v_a = p.clamped_voltage(u);
+        let torque = s[electric::TORQUE];
+        let w_l = s[electric::VELOCITY];
+        (
+            i,
+            Snapshot {
+                torque,
+                torsion: torque / p.transmission_stiffness,
+                angle: s[electric::ANGLE],
+                angular_velocity: w_l,
+                motor_angle: p.motor_angle(s),
+                motor_velocity: s[electric::MOTOR_VELOCITY],
+                applied_voltage: v_a,
+                motor_torque: p.torque_constant * i,
+                friction_torque: 0.0,
+                copper_loss: i * i * p.resistance,
+                electrical_power: v_a * i,
+                mechanical_power: torque * w_l,
+            },
+        )
+    }
+
+    /// [`Self::paper_snapshot`]'s copper loss alone (the step's start).
+    fn paper_copper_loss(&self) -> f64 {
+        let i = self.p.current(&self.u, &self.s);
+        i * i * self.p.resistance
+    }
+
+    /// [`Self::snapshot`] with any effect on.
+    fn effects_snapshot(&self) -> (f64, Snapshot) {
         let (p, x) = (&self.p, &self.x);
         let r = self.resistance();
         let w_l = x[electric::LOAD_VELOCITY];
@@ -367,7 +384,7 @@ impl ElectricActuator {
     /// `power` (the mean of the step's start and end); warn once when the
     /// winding crosses max_winding_temperature.
     fn heat(&mut self, power: f64, step: f64) {
-        let th = self.thermal;
+        let th = &self.thermal;
         let map = ThermalMap::cached(&mut self.thermal_map, &th.map_key(), step, || {
             th.step_map(step)
         });
@@ -445,9 +462,15 @@ impl FmuModel for ElectricActuator {
     /// loop, friction near zero speed, Dahl element), resistance R(T_w)
     /// held over the step. Then the thermal nodes, exactly over the step.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
+        // Effects are fixed parameters: tested once per step.
+        let paper = self.e.is_off();
         // Copper loss at the start of the step, with the new inputs.
-        let p0 = self.snapshot().1.copper_loss;
-        if self.e.is_off() {
+        let p0 = if paper {
+            self.paper_copper_loss()
+        } else {
+            self.effects_snapshot().1.copper_loss
+        };
+        if paper {
             let tol = self.tolerances();
             let (p, u) = (&self.p, &self.u);
             solver::integrate(
@@ -481,7 +504,11 @@ impl FmuModel for ElectricActuator {
             )
             .map_err(|e| ModelError::new(e.to_string()))?;
         }
-        (self.current, self.out) = self.snapshot();
+        (self.current, self.out) = if paper {
+            self.paper_snapshot()
+        } else {
+            self.effects_snapshot()
+        };
         let power = 0.5 * (p0 + self.out.copper_loss);
         self.heat(power, step);
         Ok(())

@@ -132,7 +132,10 @@ impl Default for Thermal {
 }
 
 /// The thermal nodes' exact step with the copper loss and the ambient held.
-pub type ThermalMap = zoh::StepMap<Thermal, 2, 2>;
+pub type ThermalMap = zoh::StepMap<ThermalKey, 2, 2>;
+
+/// What shapes the thermal map's A and B: R_th1, R_th2, tau_w, tau_h.
+pub type ThermalKey = [f64; 4];
 
 impl Thermal {
     /// A and B of x' = A x + B [P, T_amb], x = [T_w, T_h].
@@ -154,13 +157,14 @@ impl Thermal {
     }
 
     /// The key [`Self::step_map`] caches its map under: only the
-    /// parameters that shape A and B.
-    pub fn map_key(&self) -> Thermal {
-        Thermal {
-            ambient_temperature: 0.0,
-            max_winding_temperature: 0.0,
-            ..*self
-        }
+    /// parameters that shape A and B (four numbers to compare each step).
+    pub fn map_key(&self) -> ThermalKey {
+        [
+            self.thermal_resistance_winding_housing,
+            self.thermal_resistance_housing_ambient,
+            self.winding_thermal_time_constant,
+            self.housing_thermal_time_constant,
+        ]
     }
 }
 
