@@ -41,6 +41,9 @@ pub struct ElectricActuator {
     pub out: Snapshot,
     /// max_winding_temperature was crossed (warned once per run).
     pub overheated: bool,
+    /// Every effect is off: seed 000's equations. Set at initialisation
+    /// (the effects are fixed parameters) so that a step need not test them.
+    pub paper: bool,
     #[serde(skip)]
     warning: Option<String>,
     #[serde(skip)]
@@ -447,6 +450,7 @@ impl FmuModel for ElectricActuator {
         self.x = [0.0; 7];
         self.temperatures = [self.thermal.ambient_temperature; 2];
         self.overheated = false;
+        self.paper = self.e.is_off();
         self.warning = None;
         self.solver = StepControl::default();
         (self.current, self.out) = self.snapshot();
@@ -462,8 +466,7 @@ impl FmuModel for ElectricActuator {
     /// loop, friction near zero speed, Dahl element), resistance R(T_w)
     /// held over the step. Then the thermal nodes, exactly over the step.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
-        // Effects are fixed parameters: tested once per step.
-        let paper = self.e.is_off();
+        let paper = self.paper;
         // Copper loss at the start of the step, with the new inputs.
         let p0 = if paper {
             self.paper_copper_loss()
