@@ -102,28 +102,7 @@ impl Parameters {
     /// the equations are written once. Exact: `derivatives` is linear and
     /// each entry is a single product or quotient of the parameters.
     pub fn state_space(&self) -> (SMatrix<f64, 4, 4>, SMatrix<f64, 4, 2>) {
-        let zero = Inputs::default();
-        let mut a = SMatrix::<f64, 4, 4>::zeros();
-        for j in 0..4 {
-            let mut e = [0.0; 4];
-            e[j] = 1.0;
-            a.set_column(j, &SVector::from(self.derivatives(&zero, &e)));
-        }
-        let mut b = SMatrix::<f64, 4, 2>::zeros();
-        let units = [
-            Inputs {
-                motor_current: 1.0,
-                ..zero
-            },
-            Inputs {
-                external_torque: 1.0,
-                ..zero
-            },
-        ];
-        for (j, u) in units.iter().enumerate() {
-            b.set_column(j, &SVector::from(self.derivatives(u, &[0.0; 4])));
-        }
-        (a, b)
+        linear_matrices(|u, s| self.derivatives(u, s))
     }
 
     /// The exact zero-order-hold map over a step of `h` seconds.
@@ -131,6 +110,36 @@ impl Parameters {
         let (a, b) = self.state_space();
         StepMap::new::<6>(*self, h, &a, &b)
     }
+}
+
+/// A and B of a linear right-hand side `f`, one column per unit state and
+/// per unit input (motor current, external torque); shared by the plain and
+/// the damped plant so both read their matrices off their own equations.
+pub fn linear_matrices(
+    f: impl Fn(&Inputs, &State) -> State,
+) -> (SMatrix<f64, 4, 4>, SMatrix<f64, 4, 2>) {
+    let zero = Inputs::default();
+    let mut a = SMatrix::<f64, 4, 4>::zeros();
+    for j in 0..4 {
+        let mut e = [0.0; 4];
+        e[j] = 1.0;
+        a.set_column(j, &SVector::from(f(&zero, &e)));
+    }
+    let mut b = SMatrix::<f64, 4, 2>::zeros();
+    let units = [
+        Inputs {
+            motor_current: 1.0,
+            ..zero
+        },
+        Inputs {
+            external_torque: 1.0,
+            ..zero
+        },
+    ];
+    for (j, u) in units.iter().enumerate() {
+        b.set_column(j, &SVector::from(f(u, &[0.0; 4])));
+    }
+    (a, b)
 }
 
 /// x(t + h) = Phi x(t) + Gamma u for one parameter set and step size.

@@ -116,32 +116,6 @@ pub fn damped_step_map(p: &Parameters, e: &Effects, h: f64) -> DampedStepMap {
         current_limit: 0.0,
         ..*e
     };
-    let zero = Inputs::default();
-    let mut a = nalgebra::SMatrix::<f64, 4, 4>::zeros();
-    for j in 0..4 {
-        let mut x = [0.0; 4];
-        x[j] = 1.0;
-        a.set_column(
-            j,
-            &nalgebra::SVector::from(unlimited.derivatives(p, &zero, &x)),
-        );
-    }
-    let mut b = nalgebra::SMatrix::<f64, 4, 2>::zeros();
-    let units = [
-        Inputs {
-            motor_current: 1.0,
-            ..zero
-        },
-        Inputs {
-            external_torque: 1.0,
-            ..zero
-        },
-    ];
-    for (j, u) in units.iter().enumerate() {
-        b.set_column(
-            j,
-            &nalgebra::SVector::from(unlimited.derivatives(p, u, &[0.0; 4])),
-        );
-    }
+    let (a, b) = super::sea::linear_matrices(|u, x| unlimited.derivatives(p, u, x));
     DampedStepMap::new::<6>((*p, *e), h, &a, &b)
 }
