@@ -98,18 +98,7 @@ const OUT: [&str; 6] = [
 /// the ElectricActuator of commit 03d203a (the last one before the
 /// effects), in four scenarios.
 fn recorded() -> Vec<(String, usize, [f64; 6])> {
-    let text = include_str!("data/electric_defaults_before_effects.csv");
-    text.lines()
-        .skip(1)
-        .map(|line| {
-            let cols: Vec<&str> = line.split(',').collect();
-            let mut y = [0.0; 6];
-            for (i, c) in cols[2..].iter().enumerate() {
-                y[i] = c.parse().unwrap();
-            }
-            (cols[0].to_string(), cols[1].parse().unwrap(), y)
-        })
-        .collect()
+    common::recorded_rows(include_str!("data/electric_defaults_before_effects.csv"))
 }
 
 /// The recorded scenarios' inputs (voltage, external torque) at time t.

@@ -77,18 +77,9 @@ fn record(
     s: &mut Hyd,
     t_end: f64,
     h: f64,
-    mut inputs: impl FnMut(f64) -> Vec<(&'static str, f64)>,
+    inputs: impl FnMut(f64) -> common::StepInputs,
 ) -> Vec<Sample> {
-    let mut out = vec![sample(s)];
-    let n = ((t_end - s.time) / h).round() as usize;
-    for _ in 0..n {
-        for (name, x) in inputs(s.time) {
-            s.set(name, x);
-        }
-        s.step(h);
-        out.push(sample(s));
-    }
-    out
+    common::record(s, t_end, h, inputs, sample)
 }
 
 // ---------------------------------------------------------------------------

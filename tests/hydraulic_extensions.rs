@@ -152,18 +152,9 @@ fn record(
     s: &mut Hyd,
     t_end: f64,
     h: f64,
-    mut inputs: impl FnMut(f64) -> Vec<(&'static str, f64)>,
+    inputs: impl FnMut(f64) -> common::StepInputs,
 ) -> Vec<Sample> {
-    let mut out = vec![sample(s)];
-    let n = ((t_end - s.time) / h).round() as usize;
-    for _ in 0..n {
-        for (name, x) in inputs(s.time) {
-            s.set(name, x);
-        }
-        s.step(h);
-        out.push(sample(s));
-    }
-    out
+    common::record(s, t_end, h, inputs, sample)
 }
 
 /// Bisection for f(x) = 0 on [lo, hi] (f changes sign).
@@ -193,18 +184,9 @@ fn drop_for(r: f64) -> f64 {
 /// HydraulicActuator built from commit f8735a5 (the last one before the
 /// effects were added), in four scenarios.
 fn recorded() -> Vec<(String, usize, [f64; 7])> {
-    let text = include_str!("data/hydraulic_defaults_before_extensions.csv");
-    text.lines()
-        .skip(1)
-        .map(|line| {
-            let cols: Vec<&str> = line.split(',').collect();
-            let mut y = [0.0; 7];
-            for (i, c) in cols[2..].iter().enumerate() {
-                y[i] = c.parse().unwrap();
-            }
-            (cols[0].to_string(), cols[1].parse().unwrap(), y)
-        })
-        .collect()
+    common::recorded_rows(include_str!(
+        "data/hydraulic_defaults_before_extensions.csv"
+    ))
 }
 
 #[test]

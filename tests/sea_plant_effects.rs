@@ -93,18 +93,7 @@ fn record_the_default_trajectories() {
 }
 
 fn recorded() -> Vec<(String, usize, [f64; 5])> {
-    include_str!("data/sea_defaults_before_effects.csv")
-        .lines()
-        .skip(1)
-        .map(|line| {
-            let cols: Vec<&str> = line.split(',').collect();
-            let mut y = [0.0; 5];
-            for (i, c) in cols[2..].iter().enumerate() {
-                y[i] = c.parse().unwrap();
-            }
-            (cols[0].to_string(), cols[1].parse().unwrap(), y)
-        })
-        .collect()
+    common::recorded_rows(include_str!("data/sea_defaults_before_effects.csv"))
 }
 
 #[test]

@@ -73,3 +73,43 @@ impl<M: FmuModel> Sim<M> {
         }
     }
 }
+
+/// Inputs set by name before one step.
+pub type StepInputs = Vec<(&'static str, f64)>;
+
+/// Step `s` to `t_end` in steps of `h`, setting `inputs(t)` before each
+/// step; `sample(s)` at the start and after every step.
+pub fn record<M: FmuModel, S>(
+    s: &mut Sim<M>,
+    t_end: f64,
+    h: f64,
+    mut inputs: impl FnMut(f64) -> StepInputs,
+    sample: impl Fn(&mut Sim<M>) -> S,
+) -> Vec<S> {
+    let mut out = vec![sample(s)];
+    let n = ((t_end - s.time) / h).round() as usize;
+    for _ in 0..n {
+        for (name, x) in inputs(s.time) {
+            s.set(name, x);
+        }
+        s.step(h);
+        out.push(sample(s));
+    }
+    out
+}
+
+/// Rows (scenario, step, N outputs) of a recorded-trajectory CSV with one
+/// header line, as tests/data/*_before_*.csv hold them.
+pub fn recorded_rows<const N: usize>(csv: &str) -> Vec<(String, usize, [f64; N])> {
+    csv.lines()
+        .skip(1)
+        .map(|line| {
+            let cols: Vec<&str> = line.split(',').collect();
+            let mut y = [0.0; N];
+            for (i, c) in cols[2..].iter().enumerate() {
+                y[i] = c.parse().unwrap();
+            }
+            (cols[0].to_string(), cols[1].parse().unwrap(), y)
+        })
+        .collect()
+}
