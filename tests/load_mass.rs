@@ -6,7 +6,7 @@
 mod common;
 
 use actuator_fmus::models::LoadMass;
-use common::Sim;
+use common::{mass_spring_damper_step, Sim};
 
 type Mass = Sim<LoadMass>;
 
@@ -14,36 +14,6 @@ type Mass = Sim<LoadMass>;
 const M: f64 = 50.0;
 const B: f64 = 700.0;
 const X0: f64 = 0.04;
-
-/// Position, velocity and acceleration of z for a unit force step at t = 0
-/// from rest, for mass m, damping b, stiffness k; at t = 0 the
-/// acceleration just after the step, 1/m.
-fn unit_step(m: f64, b: f64, k: f64, t: f64) -> [f64; 3] {
-    if t < 0.0 {
-        return [0.0, 0.0, 0.0];
-    }
-    if k == 0.0 && b == 0.0 {
-        return [t * t / (2.0 * m), t / m, 1.0 / m];
-    }
-    if k == 0.0 {
-        // m v' = 1 - b v: v = (1 - e^(-t/T))/b, T = m/b.
-        let tau = m / b;
-        let e = (-t / tau).exp();
-        return [(t - tau * (1.0 - e)) / b, (1.0 - e) / b, e / m];
-    }
-    let wn = (k / m).sqrt();
-    let zeta = b / (2.0 * (k * m).sqrt());
-    assert!(zeta < 1.0, "underdamped cases only");
-    let sigma = zeta * wn;
-    let wd = wn * (1.0 - zeta * zeta).sqrt();
-    let (s, c) = (wd * t).sin_cos();
-    let e = (-sigma * t).exp();
-    [
-        (1.0 - e * (c + sigma / wd * s)) / k,
-        e * wn * wn / wd * s / k,
-        e * wn * wn / wd * (wd * c - sigma * s) / k,
-    ]
-}
 
 /// Step times within this of a communication point count as at it.
 const ON_GRID: f64 = 1e-12;
@@ -63,7 +33,7 @@ fn response(m: f64, b: f64, k: f64, steps: &[(f64, f64)], t: f64) -> [f64; 3] {
     let mut out = [0.0; 3];
     let mut previous = 0.0;
     for &(at, force) in steps.iter().filter(|s| s.0 <= t + ON_GRID) {
-        let r = unit_step(m, b, k, (t - at).max(0.0));
+        let r = mass_spring_damper_step(m, b, k, (t - at).max(0.0));
         for i in 0..3 {
             out[i] += (force - previous) * r[i];
         }

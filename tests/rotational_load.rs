@@ -10,35 +10,9 @@ use std::f64::consts::PI;
 
 use actuator_fmus::fmi2::instance::Simulation;
 use actuator_fmus::models::RotationalLoad;
-use common::Sim;
+use common::{mass_spring_damper_step, Sim};
 
 type Load = Sim<RotationalLoad>;
-
-/// Angle, velocity and acceleration of z = theta - theta_0 for a unit
-/// torque step at t = 0 from rest (inertia j, damping b, stiffness k);
-/// at t = 0 the acceleration just after the step, 1/j.
-fn unit_step(j: f64, b: f64, k: f64, t: f64) -> [f64; 3] {
-    if k == 0.0 && b == 0.0 {
-        return [t * t / (2.0 * j), t / j, 1.0 / j];
-    }
-    if k == 0.0 {
-        let tau = j / b;
-        let e = (-t / tau).exp();
-        return [(t - tau * (1.0 - e)) / b, (1.0 - e) / b, e / j];
-    }
-    let wn = (k / j).sqrt();
-    let zeta = b / (2.0 * (k * j).sqrt());
-    assert!(zeta < 1.0, "underdamped cases only");
-    let sigma = zeta * wn;
-    let wd = wn * (1.0 - zeta * zeta).sqrt();
-    let (s, c) = (wd * t).sin_cos();
-    let e = (-sigma * t).exp();
-    [
-        (1.0 - e * (c + sigma / wd * s)) / k,
-        e * wn * wn / wd * s / k,
-        e * wn * wn / wd * (wd * c - sigma * s) / k,
-    ]
-}
 
 /// Largest deviation of angle, velocity and acceleration from the closed
 /// form over `t_end` in steps of `h`, each relative to the signal's peak,
@@ -62,7 +36,7 @@ fn against_closed_form(
     let (mut err, mut peak) = ([0.0f64; 3], [0.0f64; 3]);
     let n = (t_end / h).round() as usize;
     for i in 0..=n {
-        let want = unit_step(j, b, k, i as f64 * h).map(|x| tau * x);
+        let want = mass_spring_damper_step(j, b, k, i as f64 * h).map(|x| tau * x);
         let got = [
             sim.get("angle") - theta_0,
             sim.get("angular_velocity"),

@@ -113,3 +113,34 @@ pub fn recorded_rows<const N: usize>(csv: &str) -> Vec<(String, usize, [f64; N])
         })
         .collect()
 }
+
+/// Position, velocity and acceleration of z in m z'' + b z' + k z = u for
+/// a unit step of u at t = 0 from rest (a mass or, with m an inertia, a
+/// rotational load), written out from the textbook solution; zero before
+/// the step; at t = 0 the acceleration just after the step, 1/m.
+pub fn mass_spring_damper_step(m: f64, b: f64, k: f64, t: f64) -> [f64; 3] {
+    if t < 0.0 {
+        return [0.0, 0.0, 0.0];
+    }
+    if k == 0.0 && b == 0.0 {
+        return [t * t / (2.0 * m), t / m, 1.0 / m];
+    }
+    if k == 0.0 {
+        // m v' = 1 - b v: v = (1 - e^(-t/T))/b, T = m/b.
+        let tau = m / b;
+        let e = (-t / tau).exp();
+        return [(t - tau * (1.0 - e)) / b, (1.0 - e) / b, e / m];
+    }
+    let wn = (k / m).sqrt();
+    let zeta = b / (2.0 * (k * m).sqrt());
+    assert!(zeta < 1.0, "underdamped cases only");
+    let sigma = zeta * wn;
+    let wd = wn * (1.0 - zeta * zeta).sqrt();
+    let (s, c) = (wd * t).sin_cos();
+    let e = (-sigma * t).exp();
+    [
+        (1.0 - e * (c + sigma / wd * s)) / k,
+        e * wn * wn / wd * s / k,
+        e * wn * wn / wd * (wd * c - sigma * s) / k,
+    ]
+}
