@@ -11,7 +11,7 @@ mod common;
 use actuator_fmus::fmi2::instance::Value;
 use actuator_fmus::fmi2::{BaseType, FmuModel, Instance};
 use actuator_fmus::models::ElectricActuator;
-use common::{vr, Sim};
+use common::{close, solve, vr, Sim};
 use std::f64::consts::PI;
 
 type E = ElectricActuator;
@@ -57,28 +57,6 @@ fn start(reals: &[(&str, f64)], mode: i32) -> Result<Ele, String> {
 
 fn sim(reals: &[(&str, f64)], mode: i32) -> Ele {
     start(reals, mode).expect("initialisation")
-}
-
-fn close(got: f64, want: f64, rel: f64, what: &str) {
-    assert!(
-        (got - want).abs() <= rel * want.abs(),
-        "{what}: {got} vs {want} (relative error {:.2e})",
-        (got - want).abs() / want.abs()
-    );
-}
-
-/// Bisection for f(x) = 0 on [lo, hi] (f changes sign there).
-fn solve(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
-    let f_lo = f(lo);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if (f(mid) > 0.0) == (f_lo > 0.0) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
 }
 
 // ---------------------------------------------------------------------------

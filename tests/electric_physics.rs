@@ -4,7 +4,7 @@
 mod common;
 
 use actuator_fmus::models::ElectricActuator;
-use common::Sim;
+use common::{close, Sim};
 use nalgebra::{Complex, DMatrix, DVector, Matrix3, Matrix4};
 
 type Ele = Sim<ElectricActuator>;
@@ -20,14 +20,6 @@ const R: f64 = 1.0;
 const V_MAX: f64 = 48.0;
 const J_L: f64 = 1.0;
 const B_L: f64 = 1.0;
-
-fn close(got: f64, want: f64, rel: f64, what: &str) {
-    assert!(
-        (got - want).abs() <= rel * want.abs(),
-        "{what}: {got} vs {want} (relative error {:.2e})",
-        (got - want).abs() / want.abs()
-    );
-}
 
 /// Free load at constant voltage, steady state: w_m = N w_l, T_l = B_l w_l,
 /// and the motor torque balance K_i (V - K_w w_m) / R = B_m w_m + T_l / N

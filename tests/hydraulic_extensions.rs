@@ -13,7 +13,7 @@ use actuator_fmus::fmi2::{BaseType, FmuModel, Instance, Kind};
 use actuator_fmus::models::hydraulic_actuator::TOLERANCES;
 use actuator_fmus::models::HydraulicActuator;
 use actuator_fmus::solver::{self, StepControl};
-use common::{vr, Sim};
+use common::{solve, vr, Sim};
 use std::f64::consts::PI;
 
 type H = HydraulicActuator;
@@ -155,20 +155,6 @@ fn record(
     inputs: impl FnMut(f64) -> common::StepInputs,
 ) -> Vec<Sample> {
     common::record(s, t_end, h, inputs, sample)
-}
-
-/// Bisection for f(x) = 0 on [lo, hi] (f changes sign).
-fn solve(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
-    let f_lo = f(lo);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if (f(mid) > 0.0) == (f_lo > 0.0) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
 }
 
 /// The pressure drop dp >= 0 whose regularised root is r.

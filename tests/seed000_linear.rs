@@ -17,7 +17,7 @@ use actuator_fmus::control::pid::{Pid, PidGains};
 use actuator_fmus::control::pid_tuning::{tune_sampled, Criterion, Tuning};
 use actuator_fmus::fmi2::instance::Simulation;
 use actuator_fmus::models::{ElectricActuator, HydraulicActuator};
-use common::Sim;
+use common::{close, Sim};
 use nalgebra::{Complex, DMatrix, DVector, Matrix3};
 use std::f64::consts::PI;
 
@@ -72,14 +72,6 @@ fn e2_by_hand() -> E2 {
         a_e: a_a * (v_b + alpha * alpha * v_a) / w,
         k_qe: (v_b * k_qa + alpha * v_a * k_qb) / w,
     }
-}
-
-fn close(got: f64, want: f64, rel: f64, what: &str) {
-    assert!(
-        (got - want).abs() <= rel * want.abs(),
-        "{what}: {got} vs {want} (relative error {:.2e})",
-        (got - want).abs() / want.abs()
-    );
 }
 
 fn hydraulic_defaults() -> actuator_fmus::physics::hydraulic::Parameters {

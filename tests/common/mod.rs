@@ -144,3 +144,26 @@ pub fn mass_spring_damper_step(m: f64, b: f64, k: f64, t: f64) -> [f64; 3] {
         e * wn * wn / wd * (wd * c - sigma * s) / k,
     ]
 }
+
+/// Assert `got` is within `rel` of `want`, relative to `want`, naming `what`.
+pub fn close(got: f64, want: f64, rel: f64, what: &str) {
+    assert!(
+        (got - want).abs() <= rel * want.abs(),
+        "{what}: {got} vs {want} (relative error {:.2e})",
+        (got - want).abs() / want.abs()
+    );
+}
+
+/// Bisection for f(x) = 0 on [lo, hi] (f changes sign there).
+pub fn solve(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let f_lo = f(lo);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if (f(mid) > 0.0) == (f_lo > 0.0) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
