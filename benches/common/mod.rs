@@ -19,13 +19,10 @@ pub fn real_vrs<M: FmuModel>(causality: Causality) -> Vec<u32> {
         .collect()
 }
 
-pub fn vr<M: FmuModel>(name: &str) -> u32 {
-    M::variables()
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("{} has no variable {name}", M::NAME))
-        .value_reference
-}
+// The tests' helpers; the benches use their value-reference lookup.
+#[path = "../../tests/common/mod.rs"]
+mod tests_common;
+pub use tests_common::vr;
 
 /// A slow square wave (2.5 Hz) that keeps the models moving but bounded.
 pub fn square(t: f64, amplitude: f64) -> f64 {
