@@ -7,20 +7,13 @@
 
 mod common;
 
+use common::hydraulic_defaults::*;
 use common::Sim;
 use std::f64::consts::PI;
 
 type Hyd = Sim<actuator_fmus::models::HydraulicActuator>;
 
-// The documented defaults, restated.
-const D_P: f64 = 0.016;
-const D_R: f64 = 0.010;
-const L: f64 = 0.08;
-const V0: f64 = 1.0e-6;
-const BETA: f64 = 1.3e9;
-const P_S: f64 = 16e6;
-const Q_N: f64 = 4.1667e-5;
-const DP_N: f64 = 3.5e6;
+// The other documented defaults, restated.
 const B: f64 = 700.0;
 const X0: f64 = 0.04;
 const P_V: f64 = -1e5;

@@ -13,21 +13,14 @@ use actuator_fmus::fmi2::{BaseType, FmuModel, Instance, Kind};
 use actuator_fmus::models::hydraulic_actuator::TOLERANCES;
 use actuator_fmus::models::HydraulicActuator;
 use actuator_fmus::solver::{self, StepControl};
+use common::hydraulic_defaults::*;
 use common::{solve, vr, Sim};
 use std::f64::consts::PI;
 
 type H = HydraulicActuator;
 type Hyd = Sim<H>;
 
-// The documented defaults, restated so the tests do not read them from the model.
-const D_P: f64 = 0.016;
-const D_R: f64 = 0.010;
-const L: f64 = 0.08;
-const V0: f64 = 1.0e-6;
-const BETA: f64 = 1.3e9;
-const P_S: f64 = 16e6;
-const Q_N: f64 = 4.1667e-5;
-const DP_N: f64 = 3.5e6;
+// The other documented defaults, restated so the tests do not read them from the model.
 const M: f64 = 50.0;
 const B: f64 = 700.0;
 const X0: f64 = 0.04;

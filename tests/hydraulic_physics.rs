@@ -4,20 +4,11 @@
 mod common;
 
 use actuator_fmus::models::HydraulicActuator;
+use common::hydraulic_defaults::*;
 use common::Sim;
 use std::f64::consts::PI;
 
 type Hyd = Sim<HydraulicActuator>;
-
-// The documented defaults (docs/model-reference.md), restated so the tests do not read them from the model.
-const D_P: f64 = 0.016;
-const D_R: f64 = 0.010;
-const L: f64 = 0.08;
-const V0: f64 = 1.0e-6;
-const BETA: f64 = 1.3e9;
-const P_S: f64 = 16e6;
-const Q_N: f64 = 4.1667e-5;
-const DP_N: f64 = 3.5e6;
 
 fn areas() -> (f64, f64) {
     (PI * D_P * D_P / 4.0, PI * (D_P * D_P - D_R * D_R) / 4.0)

@@ -167,3 +167,16 @@ pub fn solve(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
     }
     0.5 * (lo + hi)
 }
+
+/// HydraulicActuator's documented defaults (docs/model-reference.md), restated
+/// so the tests do not read them from the model.
+pub mod hydraulic_defaults {
+    pub const D_P: f64 = 0.016;
+    pub const D_R: f64 = 0.010;
+    pub const L: f64 = 0.08;
+    pub const V0: f64 = 1.0e-6;
+    pub const BETA: f64 = 1.3e9;
+    pub const P_S: f64 = 16e6;
+    pub const Q_N: f64 = 4.1667e-5;
+    pub const DP_N: f64 = 3.5e6;
+}
