@@ -187,3 +187,49 @@ def force_step(kind: str, dist: str, amplitude: float, ctrl_params=None, plant_p
     finally:
         loop.free()
     return r["time"], r[f"plant.{meas}"], figures
+
+
+class Fmu:
+    """One FMU extracted once, for the characterisation scripts' open-loop
+    runs; `run` instantiates, sets, steps and records."""
+
+    def __init__(self, path: str, tmp: str):
+        self.md = read_model_description(path)
+        self.dir = extract(path, unzipdir=tmp)
+        self.var = {v.name: v for v in self.md.modelVariables}
+
+    def run(self, params: dict, inputs, stop: float, step: float, outputs: list[str], every: int = 1,
+            initial: bool = False):
+        """Rows [t, *outputs] after every `every`-th step (and at t = 0 if `initial`);
+        inputs(t) -> dict set before each step. Parameters are set as Real or, for
+        Integer and Enumeration variables, as Integer."""
+        s = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                      modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="c")
+        s.instantiate()
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        for k, v in params.items():
+            var = self.var[k]
+            if var.type == "Real":
+                s.setReal([var.valueReference], [float(v)])
+            else:
+                s.setInteger([var.valueReference], [int(v)])
+        s.exitInitializationMode()
+        out_vrs = [self.var[o].valueReference for o in outputs]
+        rows = [[0.0] + s.getReal(out_vrs)] if initial else []
+        n = int(round(stop / step))
+        for i in range(n):
+            t = i * step
+            u = inputs(t)
+            if u:
+                s.setReal([self.var[k].valueReference for k in u], [float(x) for x in u.values()])
+            s.doStep(t, step)
+            if (i + 1) % every == 0 or i == n - 1:
+                rows.append([t + step] + s.getReal(out_vrs))
+        s.terminate()
+        s.freeInstance()
+        return np.array(rows)
+
+    def steady(self, params: dict, inputs: dict, stop: float, step: float, outputs: list[str]):
+        """Outputs at the end of a run with constant inputs."""
+        return self.run(params, lambda t: inputs, stop, step, outputs, every=int(round(stop / step)))[-1, 1:]

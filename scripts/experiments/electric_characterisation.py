@@ -30,11 +30,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
 
 sys.path.insert(0, str(Path(__file__).parent))
-from cosim import force_step, step_metrics  # noqa: E402
+from cosim import Fmu, force_step, step_metrics  # noqa: E402
 from report_figure import save as save_figure  # noqa: E402
 
 # Documented defaults, for the closed forms drawn beside the measurements.
@@ -47,47 +45,6 @@ FRICTION = {"no_load_running_torque": 0.05, "no_load_starting_torque": 0.08, "ge
 HELD = {"motor_inertia": 1e9, "load_damping": 300.0}
 CURRENT_MODE = 2
 DUTY_RUN = 3000.0  # s
-
-
-class Fmu:
-    """The FMU extracted once; `run` instantiates, sets, steps and records."""
-
-    def __init__(self, path: str, tmp: str):
-        self.md = read_model_description(path)
-        self.dir = extract(path, unzipdir=tmp)
-        self.var = {v.name: v for v in self.md.modelVariables}
-
-    def run(self, params: dict, inputs, stop: float, step: float, outputs: list[str], every: int = 1):
-        """Rows [t, *outputs] after every `every`-th step; inputs(t) -> dict set before each step."""
-        s = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                      modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="c")
-        s.instantiate()
-        s.setupExperiment(startTime=0.0)
-        s.enterInitializationMode()
-        for k, v in params.items():
-            var = self.var[k]
-            if var.type == "Real":
-                s.setReal([var.valueReference], [float(v)])
-            else:
-                s.setInteger([var.valueReference], [int(v)])
-        s.exitInitializationMode()
-        out_vrs = [self.var[o].valueReference for o in outputs]
-        rows = []
-        n = int(round(stop / step))
-        for i in range(n):
-            t = i * step
-            u = inputs(t)
-            if u:
-                s.setReal([self.var[k].valueReference for k in u], [float(x) for x in u.values()])
-            s.doStep(t, step)
-            if (i + 1) % every == 0 or i == n - 1:
-                rows.append([t + step] + s.getReal(out_vrs))
-        s.terminate()
-        s.freeInstance()
-        return np.array(rows)
-
-    def steady(self, params: dict, inputs: dict, stop: float, step: float, outputs: list[str]):
-        return self.run(params, lambda t: inputs, stop, step, outputs, every=int(round(stop / step)))[-1, 1:]
 
 
 def catalogue_torsion(t):

@@ -40,9 +40,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import matplotlib.ticker
 import numpy as np
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
 
+from cosim import Fmu
 from report_figure import save as save_figure
 
 # Documented defaults, for the closed forms printed beside the measurements.
@@ -52,44 +51,6 @@ A_B = math.pi * (D_P ** 2 - D_R ** 2) / 4
 P_S = 16e6
 K_V = 4.1667e-5 / math.sqrt(3.5e6)
 BLOCKED = {"load_stiffness": 1e8, "load_damping": 1e6}  # the piston held: ports blocked
-
-
-class Fmu:
-    """The FMU extracted once; `run` instantiates, sets, steps and records."""
-
-    def __init__(self, path: str, tmp: str):
-        self.md = read_model_description(path)
-        self.dir = extract(path, unzipdir=tmp)
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-
-    def run(self, params: dict, inputs, stop: float, step: float, outputs: list[str], every: int = 1):
-        """Rows [t, *outputs] after every `every`-th step; inputs(t) -> dict set before each step."""
-        s = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
-                      modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName="c")
-        s.instantiate()
-        s.setupExperiment(startTime=0.0)
-        s.enterInitializationMode()
-        for k, v in params.items():
-            s.setReal([self.vr[k]], [float(v)])
-        s.exitInitializationMode()
-        out_vrs = [self.vr[o] for o in outputs]
-        rows = []
-        n = int(round(stop / step))
-        for i in range(n):
-            t = i * step
-            u = inputs(t)
-            if u:
-                s.setReal([self.vr[k] for k in u], [float(x) for x in u.values()])
-            s.doStep(t, step)
-            if (i + 1) % every == 0 or i == n - 1:
-                rows.append([t + step] + s.getReal(out_vrs))
-        s.terminate()
-        s.freeInstance()
-        return np.array(rows)
-
-    def steady(self, params: dict, inputs: dict, stop: float, step: float, outputs: list[str]):
-        """Outputs at the end of a run with constant inputs."""
-        return self.run(params, lambda t: inputs, stop, step, outputs, every=int(round(stop / step)))[-1, 1:]
 
 
 def flow_gain(fmu: Fmu):
@@ -159,29 +120,8 @@ def stiffness(fmu: Fmu):
 
 
 def run_with(fmu: Fmu, params: dict, ints: dict, inputs, stop: float, step: float, outputs: list[str]):
-    """As Fmu.run, also setting Integer (Enumeration) parameters; a row per step."""
-    s = FMU2Slave(guid=fmu.md.guid, unzipDirectory=fmu.dir,
-                  modelIdentifier=fmu.md.coSimulation.modelIdentifier, instanceName="d")
-    s.instantiate()
-    s.setupExperiment(startTime=0.0)
-    s.enterInitializationMode()
-    for k, v in params.items():
-        s.setReal([fmu.vr[k]], [float(v)])
-    for k, v in ints.items():
-        s.setInteger([fmu.vr[k]], [int(v)])
-    s.exitInitializationMode()
-    out_vrs = [fmu.vr[o] for o in outputs]
-    rows = [[0.0] + s.getReal(out_vrs)]
-    for i in range(int(round(stop / step))):
-        t = i * step
-        u = inputs(t)
-        if u:
-            s.setReal([fmu.vr[k] for k in u], [float(x) for x in u.values()])
-        s.doStep(t, step)
-        rows.append([t + step] + s.getReal(out_vrs))
-    s.terminate()
-    s.freeInstance()
-    return np.array(rows)
+    """As Fmu.run, also setting Integer (Enumeration) parameters; a row at t = 0 and per step."""
+    return fmu.run({**params, **ints}, inputs, stop, step, outputs, initial=True)
 
 
 RELIEF_GAIN = 3.3e-10  # the default relief_flow_gain: 20 l/min at 10 bar override
